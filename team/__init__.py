@@ -1,0 +1,1 @@
+"""Delaunay FC: the player agent (rcssserver client, world model, behaviours) and its tools."""
