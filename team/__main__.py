@@ -1,0 +1,244 @@
+"""Team launcher: ``python -m team start`` runs the goalie and 10 field players as child processes.
+
+The children import and load their formations in parallel, then connect one after another when the
+launcher tells them to (a line on their stdin), so the goalie gets uniform number 1 and player i gets i.
+Each child answers with one stdout line: ``ready``, then ``connected SIDE UNUM``. The launcher reports
+the first failure in one line (server not running, team full, ...), and stops all children on Ctrl-C,
+SIGTERM, or once they have all left because the server went away.
+"""
+
+from __future__ import annotations
+
+import argparse
+import contextlib
+import os
+import selectors
+import signal
+import subprocess
+import sys
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from team.config import ConfigError, load_config
+
+DEFAULT_CONFIG = Path(__file__).resolve().parent.parent / "conf" / "team.yaml"
+N_PLAYERS = 11
+
+
+class LaunchError(RuntimeError):
+    """The team could not be started; one-line message."""
+
+
+@dataclass
+class _Child:
+    unum_hint: int
+    proc: subprocess.Popen
+    buf: bytes = b""
+    lines: list[str] = field(default_factory=list)
+    stderr_path: Path | None = None
+
+    def stderr_tail(self) -> str:
+        if self.stderr_path is None:
+            return ""
+        try:
+            text = self.stderr_path.read_text(encoding="utf-8", errors="replace")
+        except OSError:
+            return ""
+        kept = [ln.strip() for ln in text.splitlines() if ln.strip()]
+        return kept[-1] if kept else ""
+
+
+class _Stop(Exception):
+    """SIGTERM/SIGINT arrived while launching or running."""
+
+
+def player_command(args: argparse.Namespace, unum: int) -> list[str]:
+    """argv of one player process (the goalie is unum 1)."""
+    cmd = [
+        sys.executable, "-m", "team.player",
+        "--host", args.host, "--port", str(args.port), "--team", args.team,
+        "--unum-hint", str(unum), "--config", str(args.config), "--version", str(args.version),
+        "--synch" if args.synch else "--realtime", "--connect-on-stdin", "--log-level", args.log_level,
+    ]  # fmt: skip
+    if unum == 1:
+        cmd.append("--goalie")
+    if args.formation_dir:
+        cmd += ["--formation-dir", str(args.formation_dir)]
+    if args.log_dir:
+        cmd += ["--log-dir", str(args.log_dir)]
+    if args.belief_dir:
+        cmd += ["--belief-dir", str(args.belief_dir)]
+    return cmd
+
+
+def _read_lines(sel: selectors.DefaultSelector, timeout: float) -> None:
+    """Collect complete stdout lines of children into their ``lines`` lists (waits up to ``timeout``)."""
+    for key, _ in sel.select(timeout):
+        child: _Child = key.data
+        try:
+            chunk = os.read(key.fd, 4096)
+        except OSError:
+            chunk = b""
+        if not chunk:
+            sel.unregister(key.fileobj)
+            continue
+        child.buf += chunk
+        while b"\n" in child.buf:
+            line, child.buf = child.buf.split(b"\n", 1)
+            child.lines.append(line.decode("utf-8", "replace").strip())
+
+
+def _wait_line(child: _Child, prefix: str, sel: selectors.DefaultSelector, timeout: float) -> str:
+    """Wait for the child's next stdout line starting with ``prefix``; LaunchError if it exits first."""
+    deadline = time.monotonic() + timeout
+    while True:
+        for i, line in enumerate(child.lines):
+            if line.startswith(prefix):
+                del child.lines[: i + 1]
+                return line
+        if child.proc.poll() is not None:
+            _read_lines(sel, 0.05)  # flush what it printed before dying
+            if any(ln.startswith(prefix) for ln in child.lines):
+                continue
+            reason = child.stderr_tail() or f"exit status {child.proc.returncode}"
+            raise LaunchError(f"player {child.unum_hint}: {reason}")
+        left = deadline - time.monotonic()
+        if left <= 0:
+            raise LaunchError(f"player {child.unum_hint}: no '{prefix}' within {timeout:.0f} s")
+        _read_lines(sel, min(left, 0.1))
+
+
+def stop_children(children: list[_Child], grace: float = 3.0) -> None:
+    """Ask every child to leave (SIGINT: it sends (bye)), then TERM/KILL what is left."""
+    for sig in (signal.SIGINT, signal.SIGTERM, signal.SIGKILL):
+        alive = [c for c in children if c.proc.poll() is None]
+        if not alive:
+            return
+        for c in alive:
+            with contextlib.suppress(ProcessLookupError):
+                c.proc.send_signal(sig)
+        deadline = time.monotonic() + grace
+        for c in alive:
+            with contextlib.suppress(subprocess.TimeoutExpired):
+                c.proc.wait(timeout=max(0.01, deadline - time.monotonic()))
+
+
+def run_team(args: argparse.Namespace) -> int:
+    """Start, connect and supervise the 11 players; returns the exit status."""
+    log_dir = Path(args.log_dir) if args.log_dir else None
+    if log_dir is not None:
+        log_dir.mkdir(parents=True, exist_ok=True)
+    err_dir = log_dir if log_dir is not None else None
+    children: list[_Child] = []
+    sel = selectors.DefaultSelector()
+
+    def on_signal(signum: int, frame: object) -> None:
+        raise _Stop()
+
+    old = {s: signal.signal(s, on_signal) for s in (signal.SIGTERM, signal.SIGINT)}
+    status = 0
+    try:
+        for unum in range(1, N_PLAYERS + 1):
+            stderr_path = (err_dir / f"{args.team}-{unum}.err") if err_dir else None
+            err = open(stderr_path, "wb") if stderr_path else subprocess.PIPE  # noqa: SIM115
+            try:
+                proc = subprocess.Popen(
+                    player_command(args, unum), stdin=subprocess.PIPE, stdout=subprocess.PIPE,
+                    stderr=err if stderr_path else None,
+                )  # fmt: skip
+            finally:
+                if stderr_path:
+                    err.close()  # type: ignore[union-attr]
+            child = _Child(unum, proc, stderr_path=stderr_path)
+            children.append(child)
+            sel.register(proc.stdout, selectors.EVENT_READ, child)  # type: ignore[arg-type]
+        for child in children:
+            _wait_line(child, "ready", sel, args.start_timeout)
+        side = "?"
+        for child in children:
+            assert child.proc.stdin is not None
+            child.proc.stdin.write(b"go\n")
+            child.proc.stdin.flush()
+            line = _wait_line(child, "connected", sel, args.connect_timeout)
+            parts = line.split()
+            side = parts[1] if len(parts) > 1 else side
+        print(
+            f"{args.team}: {N_PLAYERS} players connected on side {side} of {args.host}:{args.port}",
+            flush=True,
+        )
+        # supervise: the players leave by themselves when the server goes away
+        while any(c.proc.poll() is None for c in children):
+            _read_lines(sel, 0.5)
+            time.sleep(0.2)
+        failed = [c for c in children if c.proc.returncode not in (0, None)]
+        if failed:
+            print(f"{args.team}: {len(failed)} players failed, e.g. player {failed[0].unum_hint}: "
+                  f"{failed[0].stderr_tail() or failed[0].proc.returncode}", file=sys.stderr)  # fmt: skip
+            status = 1
+        else:
+            print(f"{args.team}: all players left (server gone)", flush=True)
+    except LaunchError as exc:
+        print(f"team start: {exc}", file=sys.stderr)
+        status = 2
+    except _Stop:
+        print(f"{args.team}: stopping players", file=sys.stderr)
+        status = 130
+    except BrokenPipeError:
+        print("team start: a player died while connecting", file=sys.stderr)
+        status = 2
+    finally:
+        for s, h in old.items():
+            signal.signal(s, h)
+        stop_children(children)
+        sel.close()
+    return status
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """Command-line interface of ``python -m team``."""
+    p = argparse.ArgumentParser(prog="python -m team", description="Delaunay FC team tools")
+    sub = p.add_subparsers(dest="command", required=True)
+    s = sub.add_parser("start", help="start the goalie and 10 players against a running rcssserver")
+    s.add_argument("--config", default=str(DEFAULT_CONFIG), help="team config (default conf/team.yaml)")
+    s.add_argument("--host", default=None, help="server host (default from the config)")
+    s.add_argument("--port", type=int, default=None, help="server player port (default from the config)")
+    s.add_argument("--team", default=None, help="team name (default from the config)")
+    s.add_argument("--version", type=int, choices=(18, 19), default=None, help="protocol version")
+    mode = s.add_mutually_exclusive_group()
+    mode.add_argument("--synch", dest="synch", action="store_true", default=None, help="server in synch mode")
+    mode.add_argument("--realtime", dest="synch", action="store_false", help="server in real-time mode")
+    s.add_argument(
+        "--formation-dir", default=None, help="directory of the formation files (overrides the config)"
+    )
+    s.add_argument("--log-dir", default=None, help="directory for the players' logs (default: stderr)")
+    s.add_argument("--belief-dir", default=None, help="directory for the players' belief logs")
+    s.add_argument("--log-level", default="WARNING", help="players' logging level (default WARNING)")
+    s.add_argument("--start-timeout", type=float, default=60.0, help="seconds for the players to start up")
+    s.add_argument("--connect-timeout", type=float, default=10.0, help="seconds for each player to connect")
+    return p
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Entry point of ``python -m team`` / ``delaunay-fc``."""
+    args = build_parser().parse_args(argv)
+    try:
+        cfg = load_config(args.config, formation_dir=args.formation_dir)
+    except ConfigError as exc:
+        print(f"team start: {exc}", file=sys.stderr)
+        return 2
+    args.host = args.host or cfg.host
+    args.port = args.port or cfg.port
+    args.team = args.team or cfg.team
+    args.version = args.version or cfg.version
+    args.synch = cfg.synch if args.synch is None else args.synch
+    from team.config import TEAM_NAME_RE
+
+    if not TEAM_NAME_RE.match(args.team):
+        print(f"team start: --team {args.team!r} is not 1-15 characters of [A-Za-z0-9_+-]", file=sys.stderr)
+        return 2
+    return run_team(args)
+
+
+if __name__ == "__main__":
+    sys.exit(main())
