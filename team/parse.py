@@ -279,6 +279,10 @@ def _sublists(item: Sexp, what: str) -> dict[str, list[Sexp]]:
 
 
 _VIEW_QUALITY = ("high", "low")
+_SENSE_KEYS = frozenset(
+    {"view_mode", "stamina", "speed", "head_angle", "kick", "dash", "turn", "say", "turn_neck", "catch"}
+    | {"move", "change_view", "change_focus", "arm", "focus", "tackle", "collision", "foul", "focus_point"}
+)
 _VIEW_WIDTH = ("narrow", "normal", "wide")
 
 
@@ -294,6 +298,8 @@ def _parse_sense_body_generic(text: str) -> m.SenseBody:
             raise ProtocolError("sense_body: unexpected item", dumps(item))
         if item[0] in f:
             raise ProtocolError(f"sense_body: duplicate {item[0]}", text)
+        if item[0] not in _SENSE_KEYS:
+            raise ProtocolError(f"sense_body: unknown item {item[0]}", text)
         f[item[0]] = item
     for need in ("view_mode", "stamina", "speed", "head_angle", "kick", "dash", "turn", "say", "turn_neck"):
         if need not in f:
@@ -380,17 +386,35 @@ def _parse_sense_body_generic(text: str) -> m.SenseBody:
 _NAMED_SENDERS = frozenset({"referee", "self", "online_coach_left", "online_coach_right", "coach"})
 
 
-def _message_part(raw: str, text: str) -> tuple[str, bool]:
-    """The message text of a hear (unquoted) and whether it was quoted."""
+_EVENT = re.compile(r"[A-Za-z0-9_]+")
+
+
+def _message_part(raw: str, text: str, quoted_only: bool = False) -> tuple[str, bool]:
+    """The message text of a hear (unquoted) and whether it was quoted.
+
+    Unquoted text is accepted only as a referee event word or a balanced clang expression ``(...)``.
+    """
     if not raw:
         raise ProtocolError("hear without a message", text)
     if raw[0] == '"':
         if len(raw) < 2 or raw[-1] != '"' or '"' in raw[1:-1]:
             raise ProtocolError("hear: badly quoted message", text)
         return raw[1:-1], True
-    if raw.count("(") != raw.count(")"):
-        raise ProtocolError("hear: unbalanced message", text)
-    return raw, False
+    if quoted_only:
+        raise ProtocolError("hear: player message not quoted", text)
+    if _EVENT.fullmatch(raw):
+        return raw, False
+    if raw[0] == "(":
+        read(raw)  # one balanced expression, else SexpError
+        return raw, False
+    raise ProtocolError("hear: unquoted message is neither an event word nor (clang)", text)
+
+
+def _direction(raw: str) -> float:
+    d = float(raw)
+    if not -180.0 <= d <= 180.0:
+        raise ProtocolError(f"hear: direction {raw} outside [-180, 180]", raw)
+    return d
 
 
 def _parse_hear(text: str) -> m.Hear:
@@ -399,27 +423,30 @@ def _parse_hear(text: str) -> m.Hear:
     time = int(time_s)
     first, _, tail = rest.partition(" ")
     if first in _NAMED_SENDERS:
-        msg, quoted = _message_part(tail, text)
+        msg, quoted = _message_part(tail, text, quoted_only=first == "self")
         return m.Hear(time, first, None, None, msg, quoted)
     if first == "our" or first == "opp":  # partial form, only the sender
         if first == "our":
-            return m.Hear(time, "our", None, int(tail), None)
+            unum = int(tail)
+            if not 1 <= unum <= 11:
+                raise ProtocolError("hear: uniform number out of range", text)
+            return m.Hear(time, "our", None, unum, None)
         if tail:
             raise ProtocolError("hear opp (partial) with arguments", text)
         return m.Hear(time, "opp", None, None, None)
-    direction = float(first)
+    direction = _direction(first)
     who, _, tail2 = tail.partition(" ")
     if who == "our":
         unum_s, _, raw = tail2.partition(" ")
         unum = int(unum_s)
         if not 1 <= unum <= 11:
             raise ProtocolError("hear: uniform number out of range", text)
-        msg, quoted = _message_part(raw, text)
+        msg, quoted = _message_part(raw, text, quoted_only=True)
         return m.Hear(time, "our", direction, unum, msg, quoted)
     if who == "opp":
-        msg, quoted = _message_part(tail2, text)
+        msg, quoted = _message_part(tail2, text, quoted_only=True)
         return m.Hear(time, "opp", direction, None, msg, quoted)
-    msg, quoted = _message_part(tail, text)  # pre-v8: (hear T DIR "MSG")
+    msg, quoted = _message_part(tail, text, quoted_only=True)  # pre-v8: (hear T DIR "MSG")
     return m.Hear(time, "player", direction, None, msg, quoted)
 
 
@@ -562,7 +589,9 @@ def _parse_fullstate(text: str) -> m.FullState:
             s = _atoms(item, 2, "fullstate score")
             score = (int(s[0]), int(s[1]))
         elif isinstance(key, list) and key == ["b"]:
-            b = _atoms(item, 4, "fullstate ball")
+            b = item[1:]
+            if len(b) != 4 or not all(isinstance(x, str) for x in b):
+                raise ProtocolError("fullstate: ball needs X Y VX VY", dumps(item))
             ball = (float(b[0]), float(b[1]), float(b[2]), float(b[3]))
         elif isinstance(key, list):
             players.append(_fs_player(item, text))
