@@ -18,6 +18,7 @@ from formations.formats.common import (
     RawRole,
     build,
     check_librcsc_writable,
+    check_point,
     fmt_coord,
     integer,
     librcsc_method,
@@ -43,10 +44,11 @@ def _header(lines: Lines, version: int | None) -> str:
 def _point(
     tokens: list[str], i: int, what: str, *, line: int, sample: int, player: int | None
 ) -> list[float]:
-    return [
-        number(tokens[i], f"{what} x", line=line, sample=sample, player=player),
-        number(tokens[i + 1], f"{what} y", line=line, sample=sample, player=player),
-    ]
+    """(x, y) from two tokens, checked as numbers and against the pitch margin at their own line."""
+    x = number(tokens[i], f"{what} x", line=line, sample=sample, player=player)
+    y = number(tokens[i + 1], f"{what} y", line=line, sample=sample, player=player)
+    check_point(x, y, what, line=line, sample=sample, player=player)
+    return [x, y]
 
 
 def parse_v1(text: str, name: str, source: str | None = None) -> Formation:

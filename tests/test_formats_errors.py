@@ -1,0 +1,254 @@
+"""Bad formation files give one-line FormationErrors naming file, line/sample, player and value."""
+
+from __future__ import annotations
+
+import json
+import re
+from pathlib import Path
+
+import pytest
+
+from formations import io
+from formations.model import FormationError
+
+NAMES = [
+    "Goalie",
+    "CenterBack",
+    "CenterBack",
+    "SideBack",
+    "SideBack",
+    "DefensiveHalf",
+    "OffensiveHalf",
+    "OffensiveHalf",
+    "SideForward",
+    "SideForward",
+    "CenterForward",
+]
+V2_PAIRS = [0, -1, 2, -1, 4, 0, -1, 7, -1, 9, 0]
+BALLS = [(0.0, 0.0), (30.0, -20.0), (30.0, 20.0), (-30.0, 0.0)]
+
+
+def _pos(ball: tuple[float, float], unum: int) -> tuple[float, float]:
+    """A plausible position: a base spot shifted a little towards the ball."""
+    base = [
+        (-50, 0),
+        (-30, -5),
+        (-30, 5),
+        (-28, -18),
+        (-28, 18),
+        (-20, 0),
+        (-10, -10),
+        (-10, 10),
+        (5, -20),
+        (5, 20),
+        (10, 0),
+    ][unum - 1]
+    return base[0] + 0.3 * ball[0], base[1] + 0.2 * ball[1]
+
+
+def v2_text(
+    players: int = 11,
+    pairs: list[int] | None = None,
+    method: str = "DelaunayTriangulation",
+    value: str | None = None,
+) -> str:
+    """A valid v2 file; ``players`` < 11 truncates sample 1, ``value`` replaces player 3's x in sample 0."""
+    pairs = pairs or V2_PAIRS
+    out = [f"Formation {method} 2", "Begin Roles"]
+    out += [f"{u} {NAMES[u - 1]} {pairs[u - 1]}" for u in range(1, 12)]
+    out += ["End Roles", f"Begin Samples 2 {len(BALLS)}"]
+    for i, b in enumerate(BALLS):
+        out += [f"----- {i} -----", f"Ball {b[0]} {b[1]}"]
+        for u in range(1, (players if i == 1 else 11) + 1):
+            x, y = _pos(b, u)
+            xs = value if (value is not None and i == 0 and u == 3) else f"{x:.2f}"
+            out.append(f"{u} {xs} {y:.2f}")
+    out += ["End Samples", "End"]
+    return "\n".join(out) + "\n"
+
+
+def json_text(
+    drop_player: int | None = None, pair2: int = 3, method: str = "DelaunayTriangulation", x11: object = None
+) -> str:
+    roles = []
+    pairs = {2: pair2, 3: 2, 4: 5, 5: 4, 7: 8, 8: 7, 9: 10, 10: 9}
+    for u in range(1, 12):
+        side = "C" if u not in pairs else ("L" if u in (2, 4, 7, 9) else "R")
+        roles.append(
+            {
+                "number": u,
+                "name": NAMES[u - 1],
+                "type": "MF" if u > 1 else "G",
+                "side": side,
+                "pair": pairs.get(u, 0),
+            }
+        )
+    data = []
+    for i, b in enumerate(BALLS):
+        d: dict[str, object] = {"index": i, "ball": {"x": b[0], "y": b[1]}}
+        for u in range(1, 12):
+            if u == drop_player and i == 2:
+                continue
+            x, y = _pos(b, u)
+            d[str(u)] = {"x": x11 if (u == 11 and i == 1 and x11 is not None) else x, "y": y}
+        data.append(d)
+    return json.dumps({"version": "", "method": method, "role": roles, "data": data}, indent=1)
+
+
+def yaml_text(extra_player: bool = True, method: str = "delaunay", pair3: int = 2) -> str:
+    pairs = {2: 3, 3: pair3, 4: 5, 5: 4, 7: 8, 8: 7, 9: 10, 10: 9}
+    out = ["format: delaunay-fc-formation", "version: 1", "name: t", f"method: {method}", "roles:"]
+    for u in range(1, 12):
+        out.append(f"  - {{unum: {u}, name: {NAMES[u - 1]}, pair: {pairs.get(u, 0)}}}")
+    out.append("samples:")
+    for b in BALLS:
+        out += [f"  - ball: [{b[0]}, {b[1]}]", "    players:"]
+        for u in range(1, 12 if extra_player else 11):
+            x, y = _pos(b, u)
+            out.append(f"      {u}: [{x}, {y}]")
+    return "\n".join(out) + "\n"
+
+
+def load_error(tmp_path: Path, text: str, name: str = "f.conf") -> str:
+    p = tmp_path / name
+    p.write_text(text)
+    with pytest.raises(FormationError) as e:
+        io.load(p)
+    msg = str(e.value)
+    assert "\n" not in msg, msg
+    assert str(p) in msg, msg
+    return msg
+
+
+def line_of(msg: str) -> int:
+    """The line number in "path:LINE, sample i, player j: reason"."""
+    m = re.search(r"\.\w+:(\d+)[,:]", msg)
+    assert m, msg
+    return int(m[1])
+
+
+def test_valid_fixtures_load(tmp_path: Path) -> None:
+    """The generators above make valid files: the error tests below change one thing each."""
+    for name, text in (("a.conf", v2_text()), ("b.conf", json_text()), ("c.yaml", yaml_text())):
+        (tmp_path / name).write_text(text)
+        f = io.load(tmp_path / name)
+        assert f.n_samples == len(BALLS) and f.roles[1].pair == 3
+
+
+def test_sample_with_ten_players(tmp_path: Path) -> None:
+    msg = load_error(tmp_path, v2_text(players=10))
+    assert "sample 1" in msg and "10 players" in msg and "player 11" in msg
+    assert v2_text(players=10).splitlines()[line_of(msg) - 1] == "----- 2 -----"
+    msg = load_error(tmp_path, json_text(drop_player=7))
+    assert "sample 2" in msg and "10 players" in msg and "player 7" in msg
+    msg = load_error(tmp_path, yaml_text(extra_player=False), "f.yaml")
+    assert "sample 0" in msg and "10 players" in msg and "player 11" in msg
+    row = ",".join(["0", "0", "0"] + ["1"] * 20)
+    msg = load_error(
+        tmp_path,
+        "Method,Static\nRoleNumber,"
+        + ",".join(map(str, range(1, 12)))
+        + "\nRoleName,"
+        + ",".join(NAMES)
+        + "\nPosition,"
+        + row[6:]
+        + "\n",
+    )
+    assert "players" in msg and "expected 22" in msg
+
+
+def test_number_that_is_not_a_number(tmp_path: Path) -> None:
+    msg = load_error(tmp_path, v2_text(value="-3O.5"))
+    assert "'-3O.5'" in msg and "not a number" in msg and "sample 0" in msg and "player 3" in msg
+    assert v2_text(value="-3O.5").splitlines()[line_of(msg) - 1].startswith("3 -3O.5")
+    msg = load_error(tmp_path, v2_text(value="nan"))
+    assert "not a finite number" in msg and "player 3" in msg
+    msg = load_error(tmp_path, json_text(x11="far"))
+    assert "'far'" in msg and "sample 1" in msg and "player 11" in msg
+
+
+def test_unknown_method(tmp_path: Path) -> None:
+    msg = load_error(tmp_path, v2_text(method="Voronoi"))
+    assert "unknown method 'Voronoi'" in msg and ":1:" in msg
+    msg = load_error(tmp_path, json_text(method="Voronoi"))
+    assert "unknown method 'Voronoi'" in msg
+    msg = load_error(tmp_path, yaml_text(method="magic"), "f.yaml")
+    assert "unknown method 'magic'" in msg and "delaunay" in msg
+
+
+def test_pair_that_does_not_point_back(tmp_path: Path) -> None:
+    pairs = [0, 3, 5, -1, -1, 0, -1, 7, -1, 9, 0]  # 2 says 3, 3 says 5
+    msg = load_error(tmp_path, v2_text(pairs=pairs))
+    assert "player 2 pairs with 3 but player 3 pairs with 5" in msg
+    msg = load_error(tmp_path, json_text(pair2=4))  # 2 says 4, 4 says 5
+    assert "player 2 pairs with 4 but player 4 pairs with 5" in msg
+    msg = load_error(tmp_path, yaml_text(pair3=0), "f.yaml")  # 2 says 3, 3 says 0
+    assert "player 2 pairs with 3 but player 3 has pair 0" in msg
+
+
+def test_coordinates_far_outside_the_pitch(tmp_path: Path) -> None:
+    msg = load_error(tmp_path, v2_text(value="105.0"))
+    assert "(105, " in msg and "outside the pitch" in msg and "player 3" in msg and "sample 0" in msg
+    assert v2_text(value="105.0").splitlines()[line_of(msg) - 1].startswith("3 105.0")
+    # the corner-kick ball samples librcsc uses (54.5, 36) stay legal
+    text = v2_text().replace("Ball 30.0 -20.0", "Ball 54.5 -36")
+    (tmp_path / "ok.conf").write_text(text)
+    assert io.load(tmp_path / "ok.conf").balls[1].tolist() == [54.5, -36.0]
+
+
+def test_unknown_format_names_the_first_line(tmp_path: Path) -> None:
+    msg = load_error(tmp_path, "# a comment\nhello world, this is not a formation\n")
+    assert "unknown format" in msg and "'hello world, this is not a formation'" in msg and ":2:" in msg
+    msg = load_error(tmp_path, "Formation Voronoi\n1 2 3\n")
+    assert "unsupported format" in msg and "Voronoi" in msg
+    msg = load_error(tmp_path, "Formation DelaunayTriangulation 7\n")
+    assert "version '7'" in msg
+    msg = load_error(tmp_path, "some: yaml\nbut: not ours\n", "f.yaml")
+    assert "not a delaunay-fc-formation file" in msg
+
+
+def test_empty_and_missing_files(tmp_path: Path) -> None:
+    assert "empty file" in load_error(tmp_path, "")
+    assert "empty file" in load_error(tmp_path, "\n# only a comment\n\n// another\n")
+    missing = tmp_path / "nope.yaml"
+    with pytest.raises(FormationError) as e:
+        io.load(missing)
+    assert str(e.value) == f"{missing}: no such file"
+    with pytest.raises(FormationError, match="is a directory"):
+        io.load(tmp_path)
+    (tmp_path / "bin.conf").write_bytes(b"\x89PNG\r\n\x1a\n\xff\xfe")
+    with pytest.raises(FormationError, match="not a text file"):
+        io.load(tmp_path / "bin.conf")
+
+
+def test_truncated_and_malformed_structure(tmp_path: Path) -> None:
+    text = v2_text()
+    cut = text[: text.index("----- 2 -----")]
+    msg = load_error(tmp_path, cut)
+    assert "unexpected end of file" in msg and "'----- 2 -----'" in msg
+    msg = load_error(tmp_path, text.replace("Begin Samples 2 4", "Begin Samples 2 3"))
+    assert "more samples than the 3" in msg
+    msg = load_error(tmp_path, json_text()[:-20])
+    assert "invalid JSON" in msg
+    msg = load_error(tmp_path, "format: delaunay-fc-formation\nversion: 1\nroles: [\n", "f.yaml")
+    assert "invalid YAML" in msg
+    msg = load_error(tmp_path, yaml_text().replace("version: 1", "version: 9"), "f.yaml")
+    assert "unsupported delaunay-fc-formation version 9" in msg
+    msg = load_error(tmp_path, yaml_text().replace("name: t", "nmae: t"), "f.yaml")
+    assert "unknown key 'nmae'" in msg
+
+
+def test_contradicting_duplicate_ball(tmp_path: Path) -> None:
+    text = v2_text().replace("Ball -30.0 0.0", "Ball 0.0 0.0")
+    msg = load_error(tmp_path, text)
+    assert "sample 3" in msg and "same ball position (0, 0) as sample 0" in msg
+
+
+def test_loads_without_a_path() -> None:
+    with pytest.raises(FormationError) as e:
+        io.loads(v2_text(players=10))
+    assert str(e.value).startswith("line ") and "sample 1" in str(e.value)
+    with pytest.raises(FormationError, match=r"^src\.conf:"):
+        io.loads(v2_text(players=10), source="src.conf")
+    with pytest.raises(FormationError, match="unknown format 'xml'"):
+        io.loads("x", fmt="xml")
