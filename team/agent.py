@@ -47,42 +47,24 @@ class View(NamedTuple):
     ball_vel: tuple[float, float]
     stamina: float = 8000.0
     effort: float = 1.0
+    params: BodyParams | None = None  # own player type's movement parameters (None: the agent's default)
 
 
-def _pair(v: Any) -> tuple[float, float] | None:
-    if v is None:
-        return None
-    if hasattr(v, "x") and hasattr(v, "y"):
-        return (float(v.x), float(v.y))
-    return (float(v[0]), float(v[1]))
+BALL_LOST_CONF = 0.2  # below this world-model ball confidence the ball counts as unknown (neck scans)
 
 
 def view_of(world: Any) -> View:
-    """Snapshot of the world model attributes the agent uses (the only place that knows their names)."""
-    ball = getattr(world, "ball", None)
-    ball_pos = ball_vel = None
-    if ball is not None and getattr(ball, "known", True):
-        ball_pos = _pair(getattr(ball, "pos", ball))
-        if hasattr(ball, "vx"):
-            ball_vel = (float(ball.vx), float(ball.vy))
-        else:
-            ball_vel = _pair(getattr(ball, "vel", None))
-    pos = _pair(getattr(world, "pos", None)) or (0.0, 0.0)
-    vel = _pair(getattr(world, "vel", None)) or (0.0, 0.0)
+    """Snapshot of the WorldModel attributes the agent uses (the only place that knows their names)."""
+    ball = world.ball
+    if ball.known and world.ball_conf >= BALL_LOST_CONF:
+        ball_pos: tuple[float, float] | None = (ball.x, ball.y)
+        ball_vel = (ball.vx, ball.vy)
+    else:
+        ball_pos, ball_vel = None, (0.0, 0.0)
     return View(
-        play_mode=str(getattr(world, "play_mode", "before_kick_off")),
-        side=str(getattr(world, "side", "l")),
-        x=pos[0],
-        y=pos[1],
-        vx=vel[0],
-        vy=vel[1],
-        body=float(getattr(world, "body", 0.0)),
-        neck=float(getattr(world, "neck", 0.0)),
-        ball=ball_pos,
-        ball_vel=ball_vel or (0.0, 0.0),
-        stamina=float(getattr(world, "stamina", 8000.0)),
-        effort=float(getattr(world, "effort", 1.0)),
-    )
+        world.play_mode, world.side, world.x, world.y, world.vx, world.vy, world.body, world.neck,
+        ball_pos, ball_vel, world.stamina, world.effort, world.body_params,
+    )  # fmt: skip
 
 
 def _fmt(v: float) -> str:
@@ -185,8 +167,11 @@ class Agent:
         self.row = unum - 1
         self.goalie = goalie
         self.body = body
+        self._p = body  # this cycle's movement parameters (the world model's, once known)
         self.normal = formations["normal"]
         self.formations = {k: (v if v is not None else self.normal) for k, v in formations.items()}
+        for formation in {id(f): f for f in self.formations.values()}.values():
+            formation.positions((0.0, 0.0))  # builds the positioner now, not in the first timed cycle
         kick_off = self.formations.get("before_kick_off", self.normal)
         kx, ky = kick_off.positions((0.0, 0.0))[self.row]
         self.kick_off_home = (float(kx), float(ky))
@@ -224,8 +209,8 @@ class Agent:
         if abs(diff) < FACE_TOLERANCE:
             return "(turn 0)", v.body
         speed = math.hypot(v.vx, v.vy)
-        scale = 1.0 + self.body.inertia_moment * speed
-        moment = clamp(diff * scale, -self.body.max_moment, self.body.max_moment)
+        scale = 1.0 + self._p.inertia_moment * speed
+        moment = clamp(diff * scale, -self._p.max_moment, self._p.max_moment)
         return f"(turn {_fmt(moment)})", normalize_angle(v.body + moment / scale)
 
     def _neck(self, v: View, body_after: float) -> str | None:
@@ -247,9 +232,7 @@ class Agent:
     def _body_after(self, v: View, cmd: str) -> float:
         if cmd.startswith("(turn "):
             moment = float(cmd[6:-1])
-            return normalize_angle(
-                v.body + moment / (1.0 + self.body.inertia_moment * math.hypot(v.vx, v.vy))
-            )
+            return normalize_angle(v.body + moment / (1.0 + self._p.inertia_moment * math.hypot(v.vx, v.vy)))
         return v.body
 
     def decide(self, world: Any) -> list[str]:
@@ -258,6 +241,7 @@ class Agent:
 
     def decide_view(self, v: View) -> list[str]:
         """Pure decision on a View snapshot: [body command, optional (turn_neck A)]."""
+        self._p = v.params or self.body
         ball = v.ball if v.ball is not None else self.last_ball
         if v.ball is not None:
             self.last_ball = v.ball
@@ -297,7 +281,7 @@ class Agent:
             tx, ty = keep_out(tx, ty, ball[0], ball[1], SETPLAY_CLEARANCE)
         cmd = move_to(
             v.x, v.y, v.vx, v.vy, v.body, tx, ty,
-            stamina=v.stamina, effort=v.effort, p=self.body, tolerance=ARRIVE_TOLERANCE,
+            stamina=v.stamina, effort=v.effort, p=self._p, tolerance=ARRIVE_TOLERANCE,
         )  # fmt: skip
         if cmd is None:
             return self._turn_to(v, ball[0], ball[1])

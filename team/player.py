@@ -37,37 +37,45 @@ class PlayerExit(Exception):
         self.status = status
 
 
-class CycleTimer:
-    """Per-cycle decision CPU time (process_time) and wall time, summarised at exit."""
+def _mean_p99(v: list[float]) -> tuple[float, float]:
+    """(mean, 99th percentile) of ``v`` in milliseconds."""
+    n = len(v)
+    s = sorted(v)
+    return 1000.0 * sum(v) / n, 1000.0 * s[min(n - 1, math.ceil(0.99 * n) - 1)]
 
-    __slots__ = ("cpu", "wall")
+
+class CycleTimer:
+    """Per-cycle CPU times: the decision alone, and the whole cycle (parse + world update + decision)."""
+
+    __slots__ = ("cpu", "cycle", "wall")
 
     def __init__(self) -> None:
-        self.cpu: list[float] = []
-        self.wall: list[float] = []
+        self.cpu: list[float] = []  # decision CPU (process_time) per cycle
+        self.wall: list[float] = []  # decision wall time (perf_counter) per cycle
+        self.cycle: list[float] = []  # process CPU between consecutive decisions (everything the player did)
 
-    def add(self, cpu: float, wall: float) -> None:
+    def add(self, cpu: float, wall: float, cycle: float | None = None) -> None:
         """Record one decision (seconds)."""
         self.cpu.append(cpu)
         self.wall.append(wall)
+        if cycle is not None:
+            self.cycle.append(cycle)
 
     def summary(self) -> str:
-        """'decision timing: cycles=N cpu_mean_ms=.. cpu_p99_ms=.. wall_mean_ms=.. wall_p99_ms=..'."""
+        """'decision timing: cycles=N cpu_mean_ms=.. cpu_p99_ms=.. wall_.. cycle_cpu_mean_ms=.. ..'."""
         n = len(self.cpu)
         if n == 0:
             return "decision timing: cycles=0"
-
-        def stats(v: list[float]) -> tuple[float, float]:
-            s = sorted(v)
-            p99 = s[min(n - 1, math.ceil(0.99 * n) - 1)]
-            return 1000.0 * sum(v) / n, 1000.0 * p99
-
-        cm, cp = stats(self.cpu)
-        wm, wp = stats(self.wall)
-        return (
+        cm, cp = _mean_p99(self.cpu)
+        wm, wp = _mean_p99(self.wall)
+        text = (
             f"decision timing: cycles={n} cpu_mean_ms={cm:.4f} cpu_p99_ms={cp:.4f} "
             f"wall_mean_ms={wm:.4f} wall_p99_ms={wp:.4f}"
         )
+        if self.cycle:
+            ym, yp = _mean_p99(self.cycle)
+            text += f" cycle_cpu_mean_ms={ym:.4f} cycle_cpu_p99_ms={yp:.4f}"
+        return text
 
 
 class PlayerLoop:
@@ -105,7 +113,10 @@ class PlayerLoop:
         self.last_see_time = -10
         self.view_period = 2
         self.errors = 0
+        self._last_act_cpu = 0.0
+        self.thinks = 0  # (think)s received since the last (done)
         self._m = m
+        self.server_params: Any = None
         self._handlers = {
             m.SenseBody: self._on_sense_body,
             m.See: self._on_see,
@@ -113,6 +124,8 @@ class PlayerLoop:
             m.Think: self._on_think,
             m.Error: self._on_error,
             m.Warning: self._on_warning,
+            m.ServerParamMsg: self._on_server_param,
+            m.PlayerTypeMsg: self._on_player_type,
         }
 
     # -- messages ------------------------------------------------------------------------------------
@@ -133,6 +146,18 @@ class PlayerLoop:
         if not self.synch:
             log.warning("got (think): the server runs in synch mode; switching to synch decisions")
             self.synch = True
+        self.thinks += 1
+
+    def _synch_cycle(self) -> None:
+        """After a (think): take in whatever else is queued (a backlog after a stall), then act once."""
+        while True:
+            text = self._recv(0.0)
+            if text is None:
+                break
+            self.handle(text)
+        if self.thinks > 1:
+            log.info("%d (think)s were queued: answering once", self.thinks)
+        self.thinks = 0
         self.act(done=True)
 
     def _on_error(self, msg: Any) -> None:
@@ -142,6 +167,21 @@ class PlayerLoop:
     def _on_warning(self, msg: Any) -> None:
         log.info("server warning: %s", msg.text)
 
+    def _on_server_param(self, msg: Any) -> None:
+        from team.params import ServerParams
+
+        sp = ServerParams.from_message(msg)
+        self.server_params = sp
+        self.world.set_params(server=sp)
+        if bool(sp.synch_mode) != self.synch:
+            log.warning("server runs in %s mode; following it", "synch" if sp.synch_mode else "real-time")
+            self.synch = bool(sp.synch_mode)
+
+    def _on_player_type(self, msg: Any) -> None:
+        from team.params import PlayerType
+
+        self.world.set_params(player_types={msg.id: PlayerType.from_message(msg, self.server_params)})
+
     def handle(self, text: str) -> type | None:
         """Parse and dispatch one datagram; returns the message type (None when unparsable)."""
         try:
@@ -149,11 +189,15 @@ class PlayerLoop:
         except ValueError as exc:  # ProtocolError is a ValueError
             log.warning("%s", exc)
             return None
+        return self.dispatch(msg)
+
+    def dispatch(self, msg: Any) -> type:
+        """Feed one parsed message to the world model / the loop; returns its type."""
         handler = self._handlers.get(type(msg))
         if handler is not None:
             handler(msg)
-        elif hasattr(self.world, "update_message"):
-            self.world.update_message(msg)
+        else:
+            self.world.update(msg)
         return type(msg)
 
     # -- decisions -----------------------------------------------------------------------------------
@@ -163,11 +207,16 @@ class PlayerLoop:
         c0 = time.process_time()
         w0 = time.perf_counter()
         cmds = self.agent.decide(self.world)
-        self.timer.add(time.process_time() - c0, time.perf_counter() - w0)
+        c1 = time.process_time()
+        self.timer.add(
+            c1 - c0, time.perf_counter() - w0, c1 - self._last_act_cpu if self._last_act_cpu else None
+        )
+        self._last_act_cpu = c1
         if done:
             cmds = [*cmds, "(done)"]
         if cmds:
             self.conn.send(*cmds)
+            self.world.note_commands(cmds)
         if self.belief is not None:
             self.belief.write(self.world)
         self.decided_stamp = self.sense_count
@@ -200,7 +249,9 @@ class PlayerLoop:
                 continue
             last_msg = now
             kind = self.handle(text)
-            if kind is m.SenseBody and not self.synch:
+            if kind is m.Think:
+                self._synch_cycle()
+            elif kind is m.SenseBody and not self.synch:
                 self._realtime_cycle()
 
     def _realtime_cycle(self) -> None:
@@ -311,12 +362,9 @@ def run_player(args: argparse.Namespace) -> int:
     log.info("connected as %s %s on side %s (protocol %s, %s mode)", team, unum, side, version,
              "synch" if synch else "real-time")  # fmt: skip
 
-    world = (
-        WorldModel(side=side, unum=unum, goalie=args.goalie) if _accepts_side(WorldModel) else WorldModel()
-    )
-    if not _accepts_side(WorldModel):
-        for key, value in (("side", side), ("unum", unum), ("goalie", args.goalie)):
-            setattr(world, key, value)
+    params = conn.params
+    world = WorldModel(team, side=side, unum=unum, goalie=args.goalie, server=params.server,
+                       player_types=params.types)  # fmt: skip
     agent = Agent(formations, unum=unum, goalie=args.goalie)
     belief = None
     if args.belief_dir:
@@ -351,15 +399,6 @@ def run_player(args: argparse.Namespace) -> int:
         if belief is not None and hasattr(belief, "close"):
             belief.close()
     return status
-
-
-def _accepts_side(cls: type) -> bool:
-    import inspect
-
-    try:
-        return "side" in inspect.signature(cls).parameters
-    except (TypeError, ValueError):
-        return False
 
 
 def main(argv: list[str] | None = None) -> int:

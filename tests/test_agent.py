@@ -174,25 +174,26 @@ def test_target_is_cached_while_the_ball_stays_put() -> None:
     assert agent.normal.calls == 1
 
 
-def test_view_of_reads_world_attributes() -> None:
-    class Ball:
-        x, y, vx, vy, known = 3.0, -2.0, 0.5, 0.0, True
+def test_view_of_reads_the_world_model() -> None:
+    from team.world.world_model import WorldModel
 
-    class World:
-        play_mode = "kick_off_l"
-        side = "l"
-        pos = (-10.0, 5.0)
-        vel = (0.1, 0.0)
-        body = 45.0
-        neck = -20.0
-        ball = Ball()
-        stamina = 7000.0
-        effort = 0.9
-
-    v = view_of(World())
-    assert (v.x, v.y, v.body, v.neck, v.ball, v.ball_vel) == (-10.0, 5.0, 45.0, -20.0, (3.0, -2.0), (0.5, 0.0))
-    World.ball.known = False
-    assert view_of(World()).ball is None
+    w = WorldModel("DelaunayFC", side="r", unum=5)
+    w.me.x, w.me.y, w.me.body, w.me.neck = -10.0, 5.0, 45.0, -20.0
+    v = view_of(w)
+    assert (v.side, v.x, v.y, v.body, v.neck, v.play_mode) == (
+        "r",
+        -10.0,
+        5.0,
+        45.0,
+        -20.0,
+        "before_kick_off",
+    )
+    assert v.ball is None  # never seen
+    w.ball.place(3.0, -2.0, time=0)
+    w.ball.conf = 1.0
+    w.ball.last_seen = 0
+    assert view_of(w).ball == (3.0, -2.0)
+    assert make_agent(5).decide(w)  # the whole path from a real world model
 
 
 # ---------------------------------------------------------------------------------------------------
@@ -256,8 +257,19 @@ def test_closed_loop_reaches_the_target_within_100_cycles(
 
 @settings(max_examples=60, deadline=None)
 @given(
-    mode=st.sampled_from(["before_kick_off", "play_on", "kick_off_l", "kick_off_r", "goal_l_1", "free_kick_r",
-                          "goal_kick_l", "time_over", "drop_ball"]),  # fmt: skip
+    mode=st.sampled_from(
+        [
+            "before_kick_off",
+            "play_on",
+            "kick_off_l",
+            "kick_off_r",
+            "goal_l_1",
+            "free_kick_r",
+            "goal_kick_l",
+            "time_over",
+            "drop_ball",
+        ]
+    ),
     side=st.sampled_from("lr"),
     x=st.floats(-55, 55),
     y=st.floats(-38, 38),
