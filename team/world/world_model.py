@@ -14,6 +14,7 @@ from team import messages as m
 from team.body import DEFAULT_BODY, BodyParams, body_params_from
 from team.geometry import normalize_angle
 from team.landmarks import angle_from_absolute, from_absolute, landmarks_for_side, line_normals_for_side
+from team.params import PlayerType, ServerParams
 from team.world.ball import BallModel
 from team.world.game import GameState
 from team.world.localization import head_from_line, localize
@@ -129,6 +130,11 @@ class WorldModel:
             self.update_change_player_type(msg)
         elif isinstance(msg, m.Score):
             self.game.our_score, self.game.their_score = msg.ours, msg.theirs
+        elif isinstance(msg, m.ServerParamMsg):
+            self.set_params(server=ServerParams.from_message(msg))
+        elif isinstance(msg, m.PlayerTypeMsg):
+            sp = self.server if isinstance(self.server, ServerParams) else None
+            self.set_params(player_types={msg.id: PlayerType.from_message(msg, sp)})
 
     # ---- sensors ------------------------------------------------------------------------
     def update_sense_body(self, sb: m.SenseBody) -> None:

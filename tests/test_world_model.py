@@ -1,0 +1,259 @@
+"""WorldModel end to end: a simulated player (server physics and see/sense_body formulas written in the tests)
+drives the model; plus game state, fullstate frames and a replay of the real transcript."""
+
+from __future__ import annotations
+
+import math
+import re
+
+import pytest
+from test_localization import norm, synth_flags, synth_line
+from test_move_to import Sim
+
+from team import messages as m
+from team.skills.move_to import move_to
+from team.skills.neck import look_at_ball
+from team.world import WorldModel
+from team.world.game import split_mode
+
+
+def q_dist(d: float, step: float = 0.1) -> float:
+    return round(math.exp(round(math.log(d + 1e-10) / step) * step) / 0.1) * 0.1
+
+
+def trunc(v: float) -> float:
+    return float(math.trunc(v))
+
+
+class Harness:
+    """Simulated server for one player: Sim physics, neck, counters, see/sense_body synthesis (absolute)."""
+
+    def __init__(self, side: str, noise: bool, ball=(0.0, 0.0)):
+        self.side = side
+        self.sim = Sim(0.0, 0.0, 0.0, noise=noise, seed=3)
+        self.neck = 0.0
+        self.counts = {"turn": 0, "turn_neck": 0, "move": 0, "dash": 0}
+        self.t = 0
+        self.ball = ball
+
+    def sense_body(self) -> m.SenseBody:
+        s = self.sim
+        head = s.body + self.neck
+        sp = math.hypot(s.vx, s.vy)
+        sdir = trunc(norm(math.degrees(math.atan2(s.vy, s.vx)) - head)) if sp > 0 else 0.0
+        c = self.counts
+        return m.SenseBody(self.t, "high", "normal", s.stamina, s.effort, s.capacity, round(sp, 2), sdir,
+                           trunc(self.neck), 0, c["dash"], c["turn"], 0, c["turn_neck"], 0, c["move"])
+
+    def see(self) -> m.See:
+        s = self.sim
+        head = s.body + self.neck
+        flags, goals = [], []
+        for name, d, a in synth_flags(s.x, s.y, head):
+            (goals if name.startswith("g") else flags).append(m.SeenFlag(name, d, a, None, None))
+        lines = []
+        ln = synth_line(s.x, s.y, head)
+        if ln is not None:
+            lines.append(m.SeenLine(*ln))
+        ball = None
+        bx, by = self.ball
+        d = math.hypot(bx - s.x, by - s.y)
+        rel = norm(math.degrees(math.atan2(by - s.y, bx - s.x)) - head)
+        if abs(rel) < 60 and d > 0:
+            ball = m.SeenBall(q_dist(d), float(round(rel)), None, None)
+        return m.See(self.t, flags, goals, lines, ball, [], [])
+
+    def apply(self, cmds: str) -> None:
+        body = None
+        for cmd in re.findall(r"\([^()]*\)", cmds):
+            name, *args = cmd[1:-1].split()
+            if name == "turn_neck":
+                self.neck = max(-90.0, min(90.0, self.neck + float(args[0])))
+                self.counts["turn_neck"] += 1
+            elif name == "move":
+                x, y = float(args[0]), float(args[1])
+                self.sim.x, self.sim.y = (x, y) if self.side == "l" else (-x, -y)
+                self.counts["move"] += 1
+            else:
+                body = cmd
+                self.counts[name] += 1
+        if "(move" not in cmds:
+            self.sim.step(body)
+        self.t += 1
+
+
+def _own(x, y, side):
+    return (x, y) if side == "l" else (-x, -y)
+
+
+@pytest.mark.parametrize(("side", "noise"), [("l", False), ("l", True), ("r", False), ("r", True)])
+def test_tracks_simulated_run(side, noise):
+    h = Harness(side, noise, ball=(5.0, -3.0) if side == "l" else (-5.0, 3.0))
+    wm = WorldModel("Us", side=side, unum=7)
+    targets = [(-20.0, 5.0), (10.0, -15.0), (-5.0, 20.0), (30.0, 0.0)]
+    first = "(move -20 5)"
+    errs, berrs, berrs_dr = [], [], []
+    ti = reached = 0
+    for cycle in range(160):
+        wm.update_sense_body(h.sense_body())
+        if cycle % 2 == 0:
+            wm.update_see(h.see())
+        if cycle > 1:
+            tx, ty = _own(h.sim.x, h.sim.y, side)
+            errs.append(math.hypot(wm.x - tx, wm.y - ty))
+            true_body = h.sim.body if side == "l" else h.sim.body + 180.0
+            (berrs if cycle % 2 == 0 else berrs_dr).append(abs(norm(wm.body - true_body)))
+            assert wm.neck == pytest.approx(h.neck, abs=1e-9)
+        if cycle == 0:
+            cmd = first
+        else:
+            tgt = targets[ti]
+            cmd = move_to(wm.x, wm.y, wm.vx, wm.vy, wm.body, *tgt, wm.stamina, wm.effort, wm.body_params)
+            if cmd is None:
+                ti = (ti + 1) % len(targets)
+                reached += 1
+                cmd = ""
+            neck = look_at_ball(wm, cmd)
+            cmd += neck or ""
+        wm.note_commands(cmd)
+        h.apply(cmd)
+    assert reached >= 3  # it went somewhere
+    assert max(errs) < 0.5, max(errs)
+    assert sum(errs) / len(errs) < 0.15
+    assert max(berrs) < 2.0  # right after a see
+    assert max(berrs_dr) < (19.0 if noise else 2.0)  # dead reckoning: turn noise is +-10% of the moment
+    bx, by = _own(*h.ball, side)
+    assert math.hypot(wm.ball_x - bx, wm.ball_y - by) < 1.0
+    assert wm.ball_seen_ago <= 20
+
+
+def test_neck_keeps_ball_in_view_cone():
+    h = Harness("l", False, ball=(0.0, 10.0))
+    wm = WorldModel("Us", side="l", unum=2)
+    seen = 0
+    for cycle in range(40):
+        wm.update_sense_body(h.sense_body())
+        if cycle % 2 == 0:
+            see = h.see()
+            seen += see.ball is not None and cycle > 6
+            wm.update_see(see)
+        cmd = "(move -10 0)" if cycle == 0 else (look_at_ball(wm, None) or "")
+        wm.note_commands(cmd)
+        h.apply(cmd)
+    assert seen >= 15  # once found by scanning, the ball stays in view
+
+
+def test_kickable_and_future():
+    wm = WorldModel("Us")
+    wm.ball.observe(1, 0, 0, 0, 0, 0, 0.0, 0.8, 0.0, 0.0, 0.0)
+    assert wm.ball_kickable()
+    wm.ball.observe(2, 0, 0, 0, 0, 0, 0.0, 1.3, 0.0, 0.0, 0.0)
+    assert not wm.ball_kickable()
+
+
+# ---- game state --------------------------------------------------------------------------------
+@pytest.mark.parametrize(
+    ("raw", "side", "expected"),
+    [
+        ("kick_off_l", "l", ("kick_off", "our")),
+        ("kick_off_l", "r", ("kick_off", "their")),
+        ("indirect_free_kick_r", "r", ("indirect_free_kick", "our")),
+        ("play_on", "l", ("play_on", None)),
+        ("goalie_catch_ball_r", "l", ("goalie_catch_ball", "their")),
+        ("penalty_score_l", "l", ("penalty_score", "our")),
+        ("before_kick_off", "r", ("before_kick_off", None)),
+        ("free_kick_fault_l", "r", ("free_kick_fault", "their")),
+    ],
+)
+def test_split_mode(raw, side, expected):
+    assert split_mode(raw, side) == expected
+
+
+def test_referee_sequence_right_side():
+    wm = WorldModel("Us", side="r")
+    wm.update_init(m.InitReply("r", 3, "before_kick_off"))
+    assert (wm.side, wm.unum, wm.play_mode) == ("r", 3, "before_kick_off")
+    wm.update_hear(m.Hear(0, "referee", None, None, "kick_off_l"))
+    assert wm.play_mode == "kick_off_their"
+    assert (wm.ball_x, wm.ball_y, wm.ball_vx) == (0.0, 0.0, 0.0)
+    wm.update_hear(m.Hear(50, "referee", None, None, "goal_r_1"))
+    assert wm.score == (1, 0) and wm.play_mode == "goal_our"
+    wm.update_hear(m.Hear(60, "referee", None, None, "goal_l_1"))
+    assert wm.score == (1, 1)
+    wm.update_hear(m.Hear(70, "referee", None, None, "yellow_card_l_5"))
+    assert wm.game.cards[("their", 5)] == "yellow"
+    wm.update_hear(m.Hear(3000, "referee", None, None, "half_time"))
+    assert wm.play_mode == "before_kick_off"
+    wm.game.time = 3001
+    assert wm.half == 2
+    wm.update_hear(m.Hear(6000, "referee", None, None, "time_up"))
+    assert wm.play_mode == "time_over"
+    wm.update_hear(m.Hear(71, "our", 30.0, 2, "hi"))
+    assert wm.heard[-1].message == "hi"
+
+
+def test_fullstate_is_converted_to_own_frame():
+    wm = WorldModel("Us", side="r", unum=2)
+    me = m.FullStatePlayer("r", 2, False, 0, 10.0, -5.0, 0.2, 0.1, 30.0, 10.0, None, None, None, None,
+                           7000.0, 0.9, 0.95, 120000.0, "", "")
+    opp = m.FullStatePlayer("l", 9, False, 0, -20.0, 3.0, 0.0, 0.0, 0.0, 0.0, None, None, None, None,
+                            8000.0, 1.0, 1.0, 130600.0, "", "")
+    fs = m.FullState(5, "play_on", "high", "normal", {}, None, (2, 1), (1.0, 2.0, 0.5, -0.5), [me, opp])
+    wm.update_fullstate(fs)
+    assert (wm.x, wm.y, wm.vx, wm.vy) == (-10.0, 5.0, -0.2, -0.1)
+    assert wm.body == pytest.approx(-150.0) and wm.neck == 10.0
+    assert (wm.ball_x, wm.ball_y, wm.ball_vx, wm.ball_vy) == (-1.0, -2.0, -0.5, 0.5)
+    assert wm.score == (2, 1) and wm.stamina == 7000.0 and wm.recovery == 0.95
+    (o,) = wm.opponents
+    assert (o.unum, o.x, o.y) == (9, 20.0, -3.0)
+
+
+def test_change_player_type_reloads_params():
+    class PT:
+        player_decay = 0.5
+        kickable_margin = 0.8
+
+    wm = WorldModel("Us", unum=4, player_types={0: None, 5: PT()})
+    wm.update_change_player_type(m.ChangePlayerType(4, 5))
+    assert wm.body_params.player_decay == 0.5
+    assert wm.body_params.kickable_area == pytest.approx(1.185)
+    wm.update_change_player_type(m.ChangePlayerType(3, 0))
+    assert wm.me.type_id == 5
+
+
+# ---- real transcript replay --------------------------------------------------------------------
+def test_transcript_replay(shared_dir):
+    from team.parse import parse
+
+    text = (shared_dir / "reference/transcripts/player-v19-sample.txt").read_text()
+    wms = {"P1": WorldModel("PyTeam", "l"), "G": WorldModel("PyTeam", "l"), "O": WorldModel("OppTeam", "r")}
+    poses = {}
+    for line in text.splitlines():
+        parts = line.split(None, 3)
+        if len(parts) < 4 or parts[1] not in wms or parts[3].startswith("["):
+            continue
+        wm = wms[parts[1]]
+        body = parts[3].split("  [")[0]
+        if parts[2] == "SEND":
+            wm.note_commands(body)
+            continue
+        if parts[2] != "RECV":
+            continue
+        wm.update(parse(body))
+        if body.startswith("(see"):
+            poses[(parts[1], int(parts[0]))] = (wm.x, wm.y, wm.head)
+    assert poses[("P1", 972)][:2] == pytest.approx((-10.0, 0.0), abs=0.1)
+    assert poses[("G", 972)][:2] == pytest.approx((-50.0, 0.0), abs=0.1)
+    assert poses[("O", 7135)][:2] == pytest.approx((-10.0, 0.0), abs=0.1)  # absolute (10, 0), own frame
+    # P1 at 972: opponent 1 (O, absolute (10, 0)) in P1's frame
+    opp = {(t.unum): (t.x, t.y) for t in wms["P1"].opponents if t.unum is not None}
+    assert opp[1] == pytest.approx((10.0, 0.0), abs=0.6)
+    # the O player sees P1 at about absolute (-4.7, -2.6) == own (4.7, 2.6); names from O's side
+    o_opp = [t for t in wms["O"].opponents if t.unum == 1]
+    assert o_opp and o_opp[0].side == "their"
+    assert wms["P1"].play_mode == "play_on"
+    # (change_player_type 1 1) reloaded P1's type 1 from the transcript's player_type datagram
+    assert wms["P1"].me.type_id == 1
+    assert wms["P1"].body_params.player_decay == pytest.approx(0.497927)
+    assert wms["P1"].body_params.dash_power_rate == pytest.approx(0.0049086)
+    assert wms["G"].me.type_id == 0
