@@ -14,6 +14,7 @@ from team.geometry import DEG, RAD, normalize_angle
 
 _TURN_MARGIN = 1.0  # cycles a turn must save before we prefer it (hysteresis against dithering)
 _MIN_TURN_ANGLE = 8.0  # never turn for less than this many degrees
+ARRIVE_FRACTION = 0.8  # stop dashing once the rest point is inside this share of the tolerance (margin)
 
 
 def _fmt(v: float) -> str:
@@ -57,12 +58,13 @@ def move_to(
     """Command string ("(turn M)" or "(dash P D)") bringing the player towards (tx, ty), or None when arrived.
 
     Own-frame pose (x, y), velocity (vx, vy) as in sense_body (already decayed), body angle (deg). "Arrived"
-    means the coasting rest point is within `tolerance`. Without `sprint` the dash power keeps stamina above
-    recover_dec_thr * stamina_max. Also returns None when the stamina policy allows no dash at all.
+    means the coasting rest point is within ARRIVE_FRACTION * `tolerance` (a margin for noise). Without
+    `sprint` the dash power keeps stamina above recover_dec_thr * stamina_max. Also returns None when the
+    stamina policy allows no dash at all, or `max_power` is below 1.
     """
     decay = p.player_decay
     rx, ry = rest_point(x, y, vx, vy, decay)
-    if math.hypot(tx - rx, ty - ry) <= tolerance:
+    if math.hypot(tx - rx, ty - ry) <= tolerance * ARRIVE_FRACTION:
         return None
     dx, dy = tx - x, ty - y
     dist = math.hypot(dx, dy)
@@ -102,6 +104,6 @@ def move_to(
 
 def arrived(x: float, y: float, vx: float, vy: float, tx: float, ty: float,
             decay: float = 0.4, tolerance: float = 1.0) -> bool:
-    """True when the coasting rest point is within `tolerance` of the target (move_to would return None)."""
+    """True when move_to would stop: the rest point is within ARRIVE_FRACTION * `tolerance` of the target."""
     rx, ry = rest_point(x, y, vx, vy, decay)
-    return math.hypot(tx - rx, ty - ry) <= tolerance
+    return math.hypot(tx - rx, ty - ry) <= tolerance * ARRIVE_FRACTION
