@@ -143,6 +143,11 @@ def test_sample_with_ten_players(tmp_path: Path) -> None:
     assert "sample 2" in msg and "10 players" in msg and "player 7" in msg
     msg = load_error(tmp_path, yaml_text(extra_player=False), "f.yaml")
     assert "sample 0" in msg and "10 players" in msg and "player 11" in msg
+    assert yaml_text(extra_player=False).splitlines()[line_of(msg) - 1] == "  - ball: [0.0, 0.0]"
+    bad = yaml_text().replace("      4: [-28.0, -18.0]", "      4: [-28.0, minus18]", 1)
+    msg = load_error(tmp_path, bad, "g.yaml")
+    assert "'minus18' is not a number" in msg and "player 4" in msg
+    assert bad.splitlines()[line_of(msg) - 1] == "      4: [-28.0, minus18]"
     row = ",".join(["0", "0", "0"] + ["1"] * 20)
     msg = load_error(
         tmp_path,

@@ -24,6 +24,7 @@ from formations.model import N_PLAYERS, Formation, FormationError, SBSPPlayer
 
 FORMAT_NAME = "delaunay-fc-formation"
 FORMAT_VERSION = 1
+_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
 TOP_KEYS = ("format", "version", "name", "method", "roles", "samples", "sbsp", "options")
 SBSP_KEYS = ("home", "attraction", "x_range", "y_range", "behind_ball")
 
@@ -36,7 +37,7 @@ def _pair(obj: Any, what: str, **where: Any) -> list[float]:
 
 def _load_doc(text: str) -> dict[str, Any]:
     try:
-        doc = yaml.safe_load(text)
+        doc = yaml.load(text, Loader=_LOADER)  # safe loader, C version when available
     except yaml.MarkedYAMLError as e:
         mark = e.problem_mark or e.context_mark
         line = mark.line + 1 if mark is not None else None
@@ -154,8 +155,58 @@ def _sbsp(doc: dict[str, Any]) -> tuple[SBSPPlayer, ...] | None:
     return tuple(out[u] for u in range(1, N_PLAYERS + 1))
 
 
+def _key_node(mapping: yaml.Node, key: str) -> yaml.Node | None:
+    if isinstance(mapping, yaml.MappingNode):
+        for k, v in mapping.value:
+            if str(k.value) == key:
+                return v
+    return None
+
+
+def _locate(text: str, e: FormationError) -> int | None:
+    """The line of the sample / role / sbsp entry an error names (looked up only when one occurs)."""
+    try:
+        root = yaml.compose(text, Loader=_LOADER)
+    except yaml.YAMLError:
+        return None
+    node: yaml.Node | None = None
+    if e.sample is not None:
+        samples = _key_node(root, "samples")
+        if isinstance(samples, yaml.SequenceNode) and e.sample < len(samples.value):
+            node = samples.value[e.sample]
+            if e.player is not None:
+                node = _key_node(_key_node(node, "players"), str(e.player)) or node
+    elif e.player is not None:
+        if "sbsp" in e.reason:
+            node = _key_node(_key_node(root, "sbsp"), str(e.player))
+        else:
+            roles = _key_node(root, "roles")
+            if isinstance(roles, yaml.SequenceNode):
+                node = next(
+                    (
+                        r
+                        for r in roles.value
+                        if str(getattr(_key_node(r, "unum"), "value", "")) == str(e.player)
+                    ),
+                    None,
+                )
+    return None if node is None else node.start_mark.line + 1
+
+
 def parse_yaml(text: str, name: str, source: str | None = None) -> Formation:
-    """Parse our YAML format into a validated Formation."""
+    """Parse our YAML format into a validated Formation; errors name the line of the entry at fault."""
+    try:
+        return _parse(text, name, source)
+    except FormationError as e:
+        if e.line is not None:
+            raise
+        line = _locate(text, e)
+        if line is None:
+            raise
+        raise FormationError(e.reason, line=line, sample=e.sample, player=e.player) from None
+
+
+def _parse(text: str, name: str, source: str | None) -> Formation:
     doc = _load_doc(text)
     method = check_method(str(doc.get("method", "")))
     raw = _roles(doc)
