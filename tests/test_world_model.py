@@ -257,3 +257,69 @@ def test_transcript_replay(shared_dir):
     assert wms["P1"].body_params.player_decay == pytest.approx(0.497927)
     assert wms["P1"].body_params.dash_power_rate == pytest.approx(0.0049086)
     assert wms["G"].me.type_id == 0
+
+
+# ---- other players ------------------------------------------------------------------------------
+def _player_see(t, players):
+    """A see with only players, observer at the origin facing +x (own frame = absolute for side l)."""
+    seen = []
+    for team, unum, x, y in players:
+        d = math.hypot(x, y)
+        seen.append(m.SeenPlayer(team, unum, False, q_dist(d), float(round(math.degrees(math.atan2(y, x))))))
+    return m.See(t, [], [], [], None, seen, [])
+
+
+def _origin_world():
+    wm = WorldModel("Us", "l", unum=1)
+    wm.me.x = wm.me.y = 0.0
+    wm.me.pos_var = 0.0
+    return wm
+
+
+def _sb(t):
+    return m.SenseBody(t, "high", "normal", 8000.0, 1.0, 130600.0, 0.0, 0.0, 0.0, 0, 0, 0, 0, 0)
+
+
+def test_unnamed_sightings_match_named_tracks_and_stale_ones_are_forgotten():
+    from team.world.players import FORGET_ANON, FORGET_NAMED
+
+    wm = _origin_world()
+    wm.update_sense_body(_sb(1))
+    wm.me.x = wm.me.y = 0.0
+    wm.update_see(_player_see(1, [("Us", 4, 10.0, 2.0), ("Them", 9, 15.0, -3.0)]))
+    assert {(t.side, t.unum) for t in wm.players.all()} == {("our", 4), ("their", 9)}
+    # far away now: numbers missing, team names present, players moved a little
+    for t in range(2, 6):
+        wm.update_sense_body(_sb(t))
+        wm.me.x = wm.me.y = 0.0
+        far = [("Us", None, 10.0 + 0.3 * t, 2.0), ("Them", None, 15.0, -3.0 - 0.3 * t)]
+        wm.update_see(_player_see(t, far))
+    tracks = wm.players.all()
+    assert len(tracks) == 2  # matched, not duplicated
+    mate = wm.teammates[0]
+    assert mate.unum == 4 and mate.x == pytest.approx(11.5, abs=0.6)
+    opp = wm.opponents[0]
+    assert opp.unum == 9 and opp.y == pytest.approx(-4.5, abs=0.6)
+    # a (p) sighting with no team far from everyone: a new anonymous track of unknown side
+    wm.update_sense_body(_sb(6))
+    wm.me.x = wm.me.y = 0.0
+    wm.update_see(_player_see(6, [(None, None, -20.0, 10.0)]))
+    assert any(t.side is None and t.unum is None for t in wm.players.all())
+    for c in range(7, 7 + FORGET_ANON + 1):
+        wm.update_sense_body(_sb(c))
+    assert all(p.unum is not None for p in wm.players.all())
+    for c in range(7 + FORGET_ANON + 1, 7 + FORGET_NAMED + 2):
+        wm.update_sense_body(_sb(c))
+    assert wm.players.all() == []
+
+
+def test_named_sighting_adopts_anonymous_track():
+    wm = _origin_world()
+    wm.update_sense_body(_sb(1))
+    wm.me.x = wm.me.y = 0.0
+    wm.update_see(_player_see(1, [("Them", None, 30.0, 0.0)]))
+    wm.update_sense_body(_sb(2))
+    wm.me.x = wm.me.y = 0.0
+    wm.update_see(_player_see(2, [("Them", 5, 29.0, 0.5)]))
+    (o,) = wm.opponents
+    assert o.unum == 5

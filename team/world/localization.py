@@ -32,10 +32,22 @@ def distance_interval(reported: float, step: float = LANDMARK_STEP) -> tuple[flo
     return (math.exp((k_lo - 0.5) * step), math.exp((k_hi + 0.5) * step))
 
 
+_ESTIMATES: dict[tuple[float, float], tuple[float, float]] = {}
+
+
 def distance_estimate(reported: float, step: float = LANDMARK_STEP) -> tuple[float, float]:
-    """(centre, standard deviation) of the true distance behind a reported one, uniform over its interval."""
-    lo, hi = distance_interval(reported, step)
-    return (0.5 * (lo + hi), (hi - lo) * 0.28867513459481287)
+    """(centre, standard deviation) of the true distance behind a reported one, uniform over its interval.
+
+    Memoised: reports are quantised to 0.1 m, so there are only a few thousand distinct keys.
+    """
+    key = (reported, step)
+    r = _ESTIMATES.get(key)
+    if r is None:
+        lo, hi = distance_interval(reported, step)
+        r = (0.5 * (lo + hi), (hi - lo) * 0.28867513459481287)
+        if len(_ESTIMATES) < 20000:  # unrounded (gaussian_see) reports would otherwise grow it forever
+            _ESTIMATES[key] = r
+    return r
 
 
 class Pose(NamedTuple):

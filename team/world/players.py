@@ -126,8 +126,9 @@ class PlayersModel:
                 t.kicked, t.tackling = p.kick, p.tackle
             else:
                 pending.append((side, x, y, var))
+        candidates = self.all() if pending else []
         for side, x, y, var in pending:
-            t = self._match(side, x, y, time, used)
+            t = self._match(candidates, side, x, y, time, used)
             if t is None:
                 t = PlayerTrack(side, None, False, x, y, time, var)
                 self.anon.append(t)
@@ -153,11 +154,12 @@ class PlayersModel:
             best.side = side
         return best
 
-    def _match(self, side: str | None, x: float, y: float, time: int, used: set[int]) -> PlayerTrack | None:
+    def _match(self, candidates: list[PlayerTrack], side: str | None, x: float, y: float, time: int,
+               used: set[int]) -> PlayerTrack | None:
         """Nearest not-yet-updated track compatible with `side` within its gate."""
         best = None
         best_d = 0.0
-        for t in self.all():
+        for t in candidates:
             if id(t) in used:
                 continue
             if side is not None and t.side is not None and t.side != side:
