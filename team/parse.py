@@ -118,7 +118,28 @@ def _player_name(name: str) -> tuple[str | None, int | None, bool]:
     raise ProtocolError("bad player name in see", name)
 
 
+def _has_nonfinite(text: str) -> bool:
+    """True if a token of ``text`` is nan/inf (which float() would accept); quoted names do not count."""
+    low = text.lower()
+    for word in ("nan", "inf"):
+        i = low.find(word)
+        while i >= 0:
+            j = i - 1
+            if j >= 0 and low[j] in "+-":
+                j -= 1
+            if j < 0 or low[j] in " (\t":
+                return True
+            i = low.find(word, i + 1)
+    return False
+
+
+def _check_finite(text: str) -> None:
+    if ("n" in text or "N" in text) and _has_nonfinite(text):
+        raise ProtocolError("non-finite number (nan/inf)", text)
+
+
 def _parse_see(text: str) -> m.See:
+    _check_finite(text)
     parts = text[5:-1].split(" ((")
     time = int(parts[0])
     flags: list[m.SeenFlag] = []
@@ -288,6 +309,7 @@ _VIEW_WIDTH = ("narrow", "normal", "wide")
 
 def _parse_sense_body_generic(text: str) -> m.SenseBody:
     """Any protocol's sense_body (fields missing in old versions get their documented defaults/None)."""
+    _check_finite(text)
     tree = read(text)
     if len(tree) < 2 or not isinstance(tree[1], str):
         raise ProtocolError("sense_body without time", text)
@@ -554,6 +576,7 @@ def _fs_player(item: list[Sexp], text: str) -> m.FullStatePlayer:
 
 
 def _parse_fullstate(text: str) -> m.FullState:
+    _check_finite(text)
     tree = read(text)
     if len(tree) < 2 or not isinstance(tree[1], str):
         raise ProtocolError("fullstate without time", text)

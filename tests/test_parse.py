@@ -176,6 +176,11 @@ def test_see_long_names_and_goalie():
     assert parse("(see 3)") == m.See(3)
 
 
+def test_team_names_with_nan_or_inf_are_not_numbers():
+    see = parse('(see 1 ((p "inf") 1 2) ((p "Banana" 3) 4 5 0 0 1 2) ((p "nan_Inf") 6 7))')
+    assert [p.team for p in see.players] == ["inf", "Banana", "nan_Inf"]
+
+
 def test_see_pointing_players():
     see = parse('(see 5 ((p "A" 9) 3 4 0.1 0.2 30 40 -15 k) ((p "A") 30 4 12) ((p "B" 1) 3 4 0 0 1 2 7))')
     got = [(p.pointdir, p.kick, p.tackle) for p in see.players]
@@ -330,14 +335,17 @@ def test_parameter_messages_match_regex(recv):
     assert types[1].params["effort_max"] == 0.86552 and types[1].params["player_decay"] == 0.497927
 
 
+# Built by hand after rcssserver's serializers (v18+: 9 counts, focus_point, stamina with capacity).
+FULLSTATE_V19 = (
+    "(fullstate 12 (pmode play_on) (vmode high normal) (count 1 2 3 4 5 6 7 8 9)"
+    " (arm (movable 0) (expires 3) (target 5.5 -30) (count 2)) (score 1 0) ((b) 1.5 -2 0.1 0)"
+    " ((p l 1 g 0) -50 0 0 0 0 0 (focus_point 0 0) (stamina 8000 1 1 130600))"
+    " ((p r 2 3) 10 5 0.2 0.1 45 -10 2.5 30 (focus_point 1 2) (stamina 7000 0.9 0.95 120000) t y))"
+)
+
+
 def test_fullstate_v19_form():
-    # Built by hand after rcssserver's serializers (v18+: 9 counts, focus_point, stamina with capacity).
-    text = (
-        "(fullstate 12 (pmode play_on) (vmode high normal) (count 1 2 3 4 5 6 7 8 9)"
-        " (arm (movable 0) (expires 3) (target 5.5 -30) (count 2)) (score 1 0) ((b) 1.5 -2 0.1 0)"
-        " ((p l 1 g 0) -50 0 0 0 0 0 (focus_point 0 0) (stamina 8000 1 1 130600))"
-        " ((p r 2 3) 10 5 0.2 0.1 45 -10 2.5 30 (focus_point 1 2) (stamina 7000 0.9 0.95 120000) t y))"
-    )
+    text = FULLSTATE_V19
     fs = parse(text)
     assert (fs.time, fs.pmode, fs.view_quality, fs.view_width) == (12, "play_on", "high", "normal")
     assert fs.counts == dict(kick=1, dash=2, turn=3, catch=4, move=5, turn_neck=6, change_view=7, say=8,
@@ -389,6 +397,10 @@ BAD = [
     "(error)",
     "(frobnicate 1)",
     "(fullstate 1 (pmode play_on))",
+    "(see 0 ((f c) nan 2))",
+    "(see 0 ((f c) 1 -Inf))",
+    '(see 0 ((p "inf") 1 2) ((b) +NaN 3))',
+    V19_BODY.replace("(speed 0.52 -30)", "(speed inf -30)"),
 ]
 
 

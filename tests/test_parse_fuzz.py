@@ -11,7 +11,7 @@ from hypothesis import strategies as st
 
 from team import messages as m
 from team.parse import FLAG_NAMES, ProtocolError, _parse_sense_body_generic, parse
-from tests.test_parse import V19_BODY, transcript_messages
+from tests.test_parse import FULLSTATE_V19, V19_BODY, transcript_messages
 
 FLAGS = sorted(FLAG_NAMES)
 
@@ -169,7 +169,15 @@ def mutate(rng: random.Random, text: str) -> str:
 
 def test_mutated_messages_give_a_message_or_protocol_error(shared_dir):
     rng = random.Random(20261213)
-    corpus = sorted({t for _, t in transcript_messages(shared_dir)} | {V19_BODY})
+    hand_made = {
+        V19_BODY,
+        FULLSTATE_V19,
+        '(hear 10 online_coach_left (freeform "go"))',
+        '(hear 10 -35 our 4 "a (b) c")',
+        "(ok clang (ver 7 8))",
+        "(see 7 ((flag c) 10 0) ((goal r) 5 3 0.1 -0.2) ((ball) 1 2) ((player T 3) 4 5 0 0 1 2) ((F) 1 2))",
+    }
+    corpus = sorted({t for _, t in transcript_messages(shared_dir)} | hand_made)
     outcomes = {"ok": 0, "error": 0}
     for text in corpus:
         tries = 8 if len(text) > 2000 else 60
