@@ -66,7 +66,7 @@ class Connection:
         self.sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
         self.sock.setsockopt(socket.SOL_SOCKET, socket.SO_RCVBUF, 1 << 20)
         self.sock.bind(("127.0.0.1", 0))
-        self.server_ip = socket.gethostbyname(host)
+        self.server_ip: str | None = None  # resolved by connect()/reconnect()
         self.server_addr: tuple[str, int] | None = None  # per-client port, known after the init reply
         self.foreign_datagrams = 0
         self.refused = 0  # ICMP "port unreachable" seen (server gone or never there)
@@ -104,8 +104,17 @@ class Connection:
         where = f"{self.host}:{self.port}"
         self.server_addr = None
         self.pending = []
+        try:
+            self.server_ip = socket.gethostbyname(self.host)
+        except OSError as exc:
+            raise ServerError(
+                f"cannot resolve rcssserver host {self.host!r}: {exc.strerror or exc}"
+            ) from None
         refused_before = self.refused
-        self._send_to((self.server_ip, self.port), cmd)
+        try:
+            self._send_to((self.server_ip, self.port), cmd)
+        except OSError as exc:
+            raise ServerError(f"cannot send to rcssserver at {where}: {exc.strerror or exc}") from None
         deadline = time.monotonic() + self.timeout
         while True:
             left = deadline - time.monotonic()

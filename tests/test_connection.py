@@ -197,6 +197,15 @@ def test_reconnect_and_unusable_replies(fake):
         conn.connect()
 
 
+def test_unresolvable_host():
+    want = r"cannot resolve rcssserver host 'no-such-host\.invalid'"
+    with (
+        Connection("no-such-host.invalid", 6000, "PyTeam", timeout=0.5) as conn,
+        pytest.raises(ServerError, match=want),
+    ):
+        conn.connect()
+
+
 def test_bad_team_name_and_unconnected_send():
     with pytest.raises(ValueError, match="team name"):
         Connection("127.0.0.1", 1, "bad name")
