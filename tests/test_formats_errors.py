@@ -6,7 +6,10 @@ import json
 import re
 from pathlib import Path
 
+import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from formations import io
 from formations.model import FormationError
@@ -257,3 +260,86 @@ def test_loads_without_a_path() -> None:
         io.loads(v2_text(players=10), source="src.conf")
     with pytest.raises(FormationError, match="unknown format 'xml'"):
         io.loads("x", fmt="xml")
+
+
+def _v1_text() -> str:
+    roles = " ".join(f"{NAMES[u - 1]} {V2_PAIRS[u - 1]}" for u in range(1, 12))
+    rows = [" ".join(f"{v:.2f}" for v in (*b, *(c for u in range(1, 12) for c in _pos(b, u)))) for b in BALLS]
+    return "Formation DelaunayTriangulation\n" + roles + "\n" + "\n".join(rows) + "\nEnd\n"
+
+
+def _csv_text() -> str:
+    out = [
+        "Method,DelaunayTriangulation",
+        "RoleNumber," + ",".join(map(str, range(1, 12))),
+        "RoleName," + ",".join(NAMES),
+        "RoleType,G,DF,DF,DF,DF,MF,MF,MF,FW,FW,FW",
+        "SymmetryNumber," + ",".join(map(str, V2_PAIRS)),
+        "Marker," + ",".join("0" * 11),
+        "SetplayMarker," + ",".join("0" * 11),
+        "SampleData",
+        f"Size,{len(BALLS)}",
+        "idx,ballX,ballY",
+    ]
+    for i, b in enumerate(BALLS):
+        out.append(
+            ",".join([str(i), *(f"{v:.2f}" for v in (*b, *(c for u in range(1, 12) for c in _pos(b, u))))])
+        )
+    return "\n".join(out) + "\n"
+
+
+def _static_text() -> str:
+    return "Formation Static\n" + "".join(
+        f"{u} {NAMES[u - 1]} {_pos((0, 0), u)[0]} {_pos((0, 0), u)[1]}\n" for u in range(1, 12)
+    )
+
+
+VALID = {
+    "v1": _v1_text(),
+    "v2": v2_text(),
+    "v3": io.dumps(io.loads(v2_text()), "v3"),
+    "csv": _csv_text(),
+    "json": json_text(),
+    "static": _static_text(),
+    "yaml": yaml_text(),
+}
+
+
+def test_fuzz_fixtures_are_valid() -> None:
+    for fmt, text in VALID.items():
+        assert io.detect_format(text) == fmt
+        assert io.loads(text).roles[1].pair == 3 or fmt == "static"
+
+
+@settings(max_examples=300, deadline=None)
+@given(fmt=st.sampled_from(sorted(VALID)), data=st.data())
+def test_mutated_files_fail_cleanly(fmt: str, data: st.DataObject) -> None:
+    """Random edits (drop/duplicate/swap a line, cut, change a character) never escape as a bare
+    exception nor hit the parser-bug safety net: either a valid Formation or a domain FormationError."""
+    lines = VALID[fmt].splitlines(keepends=True)
+    for _ in range(data.draw(st.integers(1, 3))):
+        if not lines:
+            break
+        i = data.draw(st.integers(0, len(lines) - 1))
+        op = data.draw(st.sampled_from(["drop", "dup", "swap", "cut", "char"]))
+        if op == "drop":
+            del lines[i]
+        elif op == "dup":
+            lines.insert(i, lines[i])
+        elif op == "swap" and i + 1 < len(lines):
+            lines[i], lines[i + 1] = lines[i + 1], lines[i]
+        elif op == "cut":
+            lines = [*lines[:i], lines[i][: data.draw(st.integers(0, len(lines[i])))]]
+        elif op == "char" and lines[i]:
+            k = data.draw(st.integers(0, len(lines[i]) - 1))
+            c = data.draw(st.sampled_from([*list('x-.,:{}[]0 9#\t"'), "nan", "1e999", ""]))
+            lines[i] = lines[i][:k] + c + lines[i][k + 1 :]
+    text = "".join(lines)
+    try:
+        f = io.loads(text, source="fuzz.conf")
+    except FormationError as e:
+        msg = str(e)
+        assert "\n" not in msg and msg.startswith("fuzz.conf")
+        assert "cannot parse as" not in msg, msg  # the safety net for parser bugs
+        return
+    assert f.players.shape[1:] == (11, 2) and np.isfinite(f.players).all()
