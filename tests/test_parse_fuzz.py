@@ -192,3 +192,29 @@ def test_mutated_messages_give_a_message_or_protocol_error(shared_dir):
                 assert isinstance(msg, MESSAGE_TYPES), (bad, msg)
                 outcomes["ok"] += 1
     assert outcomes["error"] > 1000 and outcomes["ok"] > 50  # both outcomes are exercised
+
+
+SAY_CHARS = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789 ().+-*/?<>_"
+
+
+@settings(max_examples=200, deadline=None)
+@given(
+    time=st.integers(0, 6000),
+    direction=st.integers(-180, 180),
+    unum=st.integers(1, 11),
+    sender=st.sampled_from(["our", "opp", "self"]),
+    msg=st.text(alphabet=SAY_CHARS, min_size=1, max_size=10),
+)
+def test_hear_round_trip(time, direction, unum, sender, msg):
+    """Any legal say text (doc 4.2 character set, <= 10 chars) comes back unchanged with its sender."""
+    if sender == "self":
+        text, want = f'(hear {time} self "{msg}")', m.Hear(time, "self", None, None, msg, True)
+    elif sender == "our":
+        text = f'(hear {time} {direction} our {unum} "{msg}")'
+        want = m.Hear(time, "our", float(direction), unum, msg, True)
+    else:
+        text, want = (
+            f'(hear {time} {direction} opp "{msg}")',
+            m.Hear(time, "opp", float(direction), None, msg, True),
+        )
+    assert parse(text + "\x00") == want
