@@ -264,12 +264,50 @@ def _first_bytes(game: GameLog) -> bytes:
         raise LogError(game.path, None, f"cannot read gzip data: {exc}") from None
 
 
+class _GunzipRaw(io.RawIOBase):
+    """Raw stream of a gzip file's decompressed bytes that delivers everything before a truncation and
+    only then raises EOFError (gzip.GzipFile may lose the last buffered part)."""
+
+    CHUNK = 1 << 18
+
+    def __init__(self, path: Path) -> None:
+        self._fh = path.open("rb")
+        self._z = zlib.decompressobj(wbits=31)
+        self._pending = b""
+        self._done = False
+
+    def readable(self) -> bool:
+        return True
+
+    def readinto(self, b: Any) -> int:
+        while not self._pending and not self._done:
+            data = self._fh.read(self.CHUNK)
+            if not data:
+                if not self._z.eof:
+                    self._done = True
+                    raise EOFError("compressed file ended before the end-of-stream marker")
+                self._done = True
+                break
+            self._pending = self._z.decompress(data)
+            while self._z.eof and self._z.unused_data:  # concatenated gzip members
+                rest = self._z.unused_data
+                self._z = zlib.decompressobj(wbits=31)
+                self._pending += self._z.decompress(rest)
+        n = min(len(b), len(self._pending))
+        b[:n] = self._pending[:n]
+        self._pending = self._pending[n:]
+        return n
+
+    def close(self) -> None:
+        self._fh.close()
+        super().close()
+
+
 def open_text(path: Path, compressed: bool) -> TextIO:
     """Open a plain or gzip text file for line iteration (UTF-8, undecodable bytes replaced)."""
     if compressed:
-        return io.TextIOWrapper(
-            io.BufferedReader(gzip.GzipFile(path, "rb"), 1 << 20), encoding="utf-8", errors="replace"
-        )
+        return io.TextIOWrapper(io.BufferedReader(_GunzipRaw(path), 1 << 16), encoding="utf-8",
+                                errors="replace")
     return path.open("r", encoding="utf-8", errors="replace", buffering=1 << 20)
 
 
@@ -375,7 +413,9 @@ class _TextParser(_Base):
                         return
         except (EOFError, zlib.error, gzip.BadGzipFile) as exc:
             reason = "truncated gzip file" if isinstance(exc, EOFError) else f"corrupt gzip data ({exc})"
-            if game.strict or header_only:
+            if header_only:
+                return
+            if game.strict:
                 raise LogError(game.path, None, reason) from None
             game.warnings += 1
             log.warning("%s: %s; stopped reading", game.path, reason)
@@ -543,7 +583,9 @@ class _JsonParser(_Base):
                             return
             except (EOFError, zlib.error, gzip.BadGzipFile) as exc:
                 reason = "truncated gzip file" if isinstance(exc, EOFError) else f"corrupt gzip data ({exc})"
-                if game.strict or header_only:
+                if header_only:
+                    return
+                if game.strict:
                     raise LogError(game.path, None, reason) from None
                 game.warnings += 1
                 log.warning("%s: %s; stopped reading", game.path, reason)
