@@ -114,6 +114,8 @@ class PlayerLoop:
         self.view_period = 2
         self.errors = 0
         self._last_act_cpu = 0.0
+        self._belief_time = -1
+        self._stoppage = 0
         self.thinks = 0  # (think)s received since the last (done)
         self._m = m
         self.server_params: Any = None
@@ -218,8 +220,19 @@ class PlayerLoop:
             self.conn.send(*cmds)
             self.world.note_commands(cmds)
         if self.belief is not None:
-            self.belief.write(self.world)
+            self._write_belief()
         self.decided_stamp = self.sense_count
+
+    def _write_belief(self) -> None:
+        w = self.world
+        t = w.time
+        self._stoppage = self._stoppage + 1 if t == self._belief_time else 0
+        self._belief_time = t
+        ball = w.ball
+        if ball.known:
+            self.belief.write(t, w.x, w.y, w.body, ball.x, ball.y, w.ball_conf, stoppage=self._stoppage)
+        else:
+            self.belief.write(t, w.x, w.y, w.body, stoppage=self._stoppage)
 
     def _see_due(self) -> bool:
         """True when a synch-see should arrive this cycle and has not yet (its period is 1-3 cycles)."""
@@ -370,7 +383,7 @@ def run_player(args: argparse.Namespace) -> int:
     if args.belief_dir:
         from team.replay.belief import BeliefWriter
 
-        belief = BeliefWriter(Path(args.belief_dir) / f"{team}-{unum}.belief")
+        belief = BeliefWriter(args.belief_dir, team, unum, mirror=side == "r")
     loop = PlayerLoop(
         conn, world, agent, parse, synch=synch, server_timeout=cfg.server_timeout, belief=belief
     )
@@ -396,7 +409,7 @@ def run_player(args: argparse.Namespace) -> int:
         timing_log.info("%s", loop.timer.summary())
         with contextlib.suppress(OSError):
             conn.bye()
-        if belief is not None and hasattr(belief, "close"):
+        if belief is not None:
             belief.close()
     return status
 

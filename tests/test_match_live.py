@@ -1,0 +1,54 @@
+"""Live: a short synch-mode match ours vs ours through ``python -m team.match``."""
+
+from __future__ import annotations
+
+import re
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+from live_support import formation_dir, processes_mentioning
+
+from team.match import body_command_stats, final_score
+
+pytestmark = pytest.mark.live
+
+
+def test_300_cycle_synch_match_has_a_body_command_in_99_percent_of_player_cycles(
+    rcssserver: str, tmp_path: Path
+) -> None:
+    fdir = formation_dir(tmp_path)
+    logs = tmp_path / "logs"
+    start = (
+        "{python} -m team start --host {host} --port {port} --team {team} --{mode} --log-dir {log_dir} "
+        f"--formation-dir {fdir}"
+    )
+    proc = subprocess.run(
+        [sys.executable, "-m", "team.match", "--cycles", "300", "--synch", "--log-dir", str(logs),
+         "--left", start, "--right", start],
+        capture_output=True, text=True, timeout=300,
+    )  # fmt: skip
+    assert proc.returncode == 0, proc.stderr
+    first = proc.stdout.splitlines()[0]
+    m = re.match(r"DelaunayFC (\d+) - (\d+) DelaunayFC2 \(300 cycles", first)
+    assert m, proc.stdout
+    rcg = [p for p in logs.glob("*.rcg") if not p.name.startswith("incomplete")]
+    rcl = [p for p in logs.glob("*.rcl") if not p.name.startswith("incomplete")]
+    assert len(rcg) == 1 and len(rcl) == 1  # the server finished and renamed its logs
+    # the printed score is the rcg's, and the rcg's name carries the same result
+    assert final_score(rcg[0]) == ("DelaunayFC", "DelaunayFC2", int(m.group(1)), int(m.group(2)))
+    assert f"DelaunayFC_{m.group(1)}-vs-DelaunayFC2_{m.group(2)}" in rcg[0].name
+    text = rcl[0].read_text()
+    assert "(referee time_over)" in text and re.search(r"^300,0\t", text, re.M)
+    stats = body_command_stats(rcl[0], ("DelaunayFC", "DelaunayFC2"), last_cycle=300)
+    assert len(stats.per_player) == 22
+    assert all(cycles >= 300 for cycles, _ in stats.per_player.values())  # 300 cycles + kick-off pauses
+    assert stats.missing_share <= 0.01, stats.per_player
+    # every process of the match is gone
+    assert processes_mentioning(str(logs)) == []
+    # each player logged its decision timing at exit
+    timings = [
+        ln for p in logs.glob("DelaunayFC*-*.log") for ln in p.read_text().splitlines() if "cpu_mean_ms" in ln
+    ]
+    assert len(timings) == 22
