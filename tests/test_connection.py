@@ -267,6 +267,9 @@ def test_live_connect_params_and_bye(live_server):
         assert conn.foreign_datagrams == 0
     assert server.running()
     assert not list(workdir.glob("*.rcg")) and not list(workdir.glob("logs/*.rc[gl]"))
+    # rcssserver 19 writes its config files to "~/.rcssserver" taken literally, i.e. under its cwd (or HOME):
+    # either way inside the scratch directory
+    assert list(workdir.glob("~/.rcssserver/*.conf")) or list(workdir.glob(".rcssserver/*.conf"))
 
 
 @pytest.mark.live
