@@ -186,6 +186,7 @@ class DelaunayPositioner:
         self._A = np.ascontiguousarray(np.stack([ax, ay, a0], axis=2))  # (M, 2P, 3)
         self._Ax, self._Ay, self._A0 = (np.ascontiguousarray(m) for m in (ax, ay, a0))
         self._A_l = list(self._A)
+        self._A_py = [tuple(r) for r in self._A.reshape(len(self._A), -1).tolist()]  # for player_at
         # Hull edges: start point, delta, owning triangle.
         pairs, owners, opposite = hull_edges(simp, neighbors)
         self._edge_start = pts[pairs[:, 0]]
@@ -312,10 +313,9 @@ class DelaunayPositioner:
         if not (x - x == 0.0 and y - y == 0.0):
             raise FormationError(f"ball position ({x}, {y}) is not finite")
         t, qx, qy = self._find(x, y)
-        a = self._A_l[t]
-        k = 2 * (unum - 1)
-        rx, ry = a[k].tolist(), a[k + 1].tolist()
-        return rx[0] * qx + rx[1] * qy + rx[2], ry[0] * qx + ry[1] * qy + ry[2]
+        k = 6 * (unum - 1)
+        ax, ay, a0, bx, by, b0 = self._A_py[t][k : k + 6]
+        return ax * qx + ay * qy + a0, bx * qx + by * qy + b0
 
     def locate(self, ball: Any) -> int:
         """Index into ``triangles`` of the triangle containing ``ball``, or -1 outside the hull."""

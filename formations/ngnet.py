@@ -131,3 +131,8 @@ class NGnetPositioner:
             part = q[k0 : k0 + BATCH_CHUNK]
             out[k0 : k0 + BATCH_CHUNK] = activations(part, self.centres, self.sigma) @ self.weights
         return out.reshape(q.shape[0], self.n_players, 2)
+
+    def player_at(self, unum: int, x: float, y: float) -> tuple[float, float]:
+        """Target of one player (uniform number ``unum``) for a ball at (x, y), as floats."""
+        px, py = self.positions((x, y))[unum - 1]
+        return float(px), float(py)

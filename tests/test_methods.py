@@ -2,12 +2,14 @@
 
 from __future__ import annotations
 
+import glob
 import json
 from pathlib import Path
 
 import numpy as np
 import pytest
 
+import formations
 from formations.delaunay import DelaunayPositioner
 from formations.methods import build_positioner
 from formations.model import Formation, FormationError, Role, SBSPPlayer
@@ -113,3 +115,22 @@ def test_reference_formation_all_methods(shared_dir: Path) -> None:
     sb = SBSPPositioner(fit_sbsp(f))
     err_sb = np.sqrt(np.mean(np.sum((sb.positions(balls) - players) ** 2, axis=2)))
     assert 0.5 < err_sb < 20.0  # a linear model cannot reproduce a hand-made formation exactly
+
+
+def test_every_reference_formation_builds_and_interpolates(shared_dir: Path) -> None:
+    """All helios-base / pyrus2d / librcsc files (loaded by formations.load): exact at the samples,
+    batch == single query, finite everywhere, including far outside the pitch."""
+    paths = sorted(glob.glob(str(shared_dir / "reference/formations/**/*.conf"), recursive=True))
+    paths = [p for p in paths if "/obsolete/" not in p]  # librcsc's retired BPN/SBSP/... formats
+    assert len(paths) > 40
+    rng = np.random.default_rng(9)
+    q = np.concatenate([rng.uniform([-70, -50], [70, 50], (200, 2)), [[1e3, -1e3], [-1e6, 0.0]]])
+    for path in paths:
+        f = formations.load(path)
+        pos = f.positioner()
+        if f.method == "delaunay":
+            np.testing.assert_allclose(pos.positions(f.balls), f.players, atol=1e-9, err_msg=path)
+        out = pos.positions(q)
+        assert out.shape == (len(q), 11, 2) and np.isfinite(out).all(), path
+        single = np.array([pos.positions(tuple(p)) for p in q[::10]])
+        np.testing.assert_allclose(out[::10], single, atol=1e-9, err_msg=path)
