@@ -323,3 +323,92 @@ def test_named_sighting_adopts_anonymous_track():
     wm.update_see(_player_see(2, [("Them", 5, 29.0, 0.5)]))
     (o,) = wm.opponents
     assert o.unum == 5
+
+
+# ---- live: the belief against the server's own fullstate ------------------------------------------
+@pytest.mark.live
+def test_live_belief_matches_fullstate(rcssserver, tmp_path):
+    """Synch-mode server with fullstate for the left team; a trainer switches to play_on; the player runs
+    between targets with move_to/look_at_ball while its belief is compared with the exact fullstate."""
+    import socket
+
+    from team.connection import Connection
+    from team.landmarks import angle_from_absolute, from_absolute
+    from team.parse import parse
+    from team.server import LocalServer, free_udp_port_block
+
+    port = free_udp_port_block(3)
+    args = [
+        f"server::port={port}", f"server::coach_port={port + 1}", f"server::olcoach_port={port + 2}",
+        "server::game_logging=false", "server::text_logging=false", "server::keepaway_logging=false",
+        "server::fullstate_l=true", "server::synch_mode=true", "server::coach=true",
+        "server::connect_wait=1000",
+    ]  # fmt: skip
+    targets = [(-20.0, 10.0), (0.0, -10.0), (-30.0, -20.0)]
+    errs, berrs, nerrs, ball_errs = [], [], [], []
+    reached = 0
+    with (
+        LocalServer(rcssserver, args, port, str(tmp_path)),
+        Connection("127.0.0.1", port, "PyTeam") as conn,
+        socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as trainer,
+    ):
+        rep = conn.connect()
+        params = conn.params
+        wm = WorldModel("PyTeam", rep.side, rep.unum, server=params.server, player_types=params.types)
+        wm.update_init(rep)
+        for text in conn.pending:
+            wm.update(parse(text))
+        trainer.bind(("127.0.0.1", 0))
+        trainer.settimeout(2.0)
+        trainer.sendto(b"(init (version 19))\0", ("127.0.0.1", port + 1))
+        _, trainer_addr = trainer.recvfrom(9000)
+        fs = None
+        seen_cycle = -1
+        thinks = 0
+        ti = 0
+        while thinks < 130:
+            text = conn.recv(3.0)
+            assert text is not None, "server stopped talking"
+            msg = parse(text)
+            if isinstance(msg, m.FullState):
+                fs = msg  # never fed to the world model: it is the oracle
+                continue
+            if not isinstance(msg, m.Think):
+                wm.update(msg)
+                if isinstance(msg, m.See):
+                    seen_cycle = wm.cycle
+                continue
+            thinks += 1
+            cmd = ""
+            if thinks == 1:
+                cmd = "(move -20 10)"
+            elif thinks == 3:
+                trainer.sendto(b"(change_mode play_on)\0", trainer_addr)
+            elif thinks > 4:
+                cmd = move_to(wm.x, wm.y, wm.vx, wm.vy, wm.body, *targets[ti], wm.stamina, wm.effort,
+                              wm.body_params) or ""
+                if not cmd:
+                    ti = (ti + 1) % len(targets)
+                    reached += 1
+                cmd += look_at_ball(wm, cmd) or ""
+            if fs is not None and thinks > 3:
+                (me,) = [p for p in fs.players if p.unum == wm.unum]
+                x, y = from_absolute(me.x, me.y, wm.side)
+                errs.append(math.hypot(wm.x - x, wm.y - y))
+                if seen_cycle == wm.cycle:  # between sees the body carries the +-10% turn noise
+                    berrs.append(abs(norm(wm.body - angle_from_absolute(me.body, wm.side))))
+                nerrs.append(abs(wm.neck - me.neck))
+                if wm.ball_seen_ago <= 1:
+                    bx, by = from_absolute(fs.ball[0], fs.ball[1], wm.side)
+                    d = math.hypot(bx - x, by - y)
+                    ball_errs.append(math.hypot(wm.ball_x - bx, wm.ball_y - by) / (0.06 * d + 0.2))
+            if cmd:
+                conn.send(cmd)
+            wm.note_commands(cmd)
+            conn.send("(done)")
+    assert wm.play_mode == "play_on"
+    assert reached >= 3
+    assert len(errs) > 100
+    assert sum(errs) / len(errs) < 0.12 and max(errs) < 0.5, (sum(errs) / len(errs), max(errs))
+    assert max(berrs) < 2.0 and max(nerrs) < 0.01
+    assert ball_errs and max(ball_errs) < 1.0
