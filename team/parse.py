@@ -239,7 +239,7 @@ _SENSE_V18 = re.compile(
     rf" \(arm \(movable (\d+)\) \(expires (\d+)\) \(target {_N} {_N}\) \(count (\d+)\)\)"
     r" \(focus \(target (none|[lr] \d+)\) \(count (\d+)\)\)"
     r" \(tackle \(expires (\d+)\) \(count (\d+)\)\)"
-    r" \(collision (none|(?:\((?:ball|player|post)\))+)\)"
+    r" \(collision (none|\((?:ball|player|post)\)(?: ?\((?:ball|player|post)\))*)\)"
     r" \(foul \(charged (\d+)\) \(card (none|yellow|red)\)\)"
     rf" \(focus_point {_N} {_N}\)\)"
 )
@@ -248,10 +248,11 @@ _NO_COLLISION: frozenset[str] = frozenset()
 
 
 def _collision_set(raw: str) -> frozenset[str]:
+    """``none`` or ``(ball) (player) (post)`` (the server separates them by blanks) -> set of names."""
     if raw == "none":
         return _NO_COLLISION
     found = frozenset(c for c in _COLLISIONS if f"({c})" in raw)
-    if sum(len(c) + 2 for c in found) != len(raw):
+    if sum(len(c) + 2 for c in found) != len(raw.replace(" ", "")):
         raise ProtocolError("bad collision list in sense_body", raw)
     return found
 
@@ -364,7 +365,7 @@ def _parse_sense_body_generic(text: str) -> m.SenseBody:
         else:
             names = []
             for c in col:
-                if isinstance(c, str) or len(c) != 1 or c[0] not in _COLLISIONS:
+                if isinstance(c, str) or len(c) != 1 or c[0] not in _COLLISIONS or c[0] in names:
                     raise ProtocolError("sense_body: bad collision", dumps(f["collision"]))
                 names.append(c[0])
             kw["collision"] = frozenset(names)

@@ -228,7 +228,7 @@ V19_BODY = (
     "(sense_body 12 (view_mode high wide) (stamina 7000.5 0.9 120000) (speed 0.52 -30) (head_angle -45)"
     " (kick 1) (dash 2) (turn 3) (say 4) (turn_neck 5) (catch 6) (move 7) (change_view 8) (change_focus 9)"
     " (arm (movable 3) (expires 17) (target 12.5 -20) (count 2)) (focus (target r 11) (count 4))"
-    " (tackle (expires 9) (count 1)) (collision (ball)(post)) (foul (charged 4) (card yellow))"
+    " (tackle (expires 9) (count 1)) (collision (ball) (post)) (foul (charged 4) (card yellow))"
     " (focus_point 10.5 -30))"
 )
 
@@ -249,6 +249,18 @@ def test_sense_body_fast_and_generic_paths_agree():
     assert (fast.tackle_expires, fast.foul_charged, fast.foul_card) == (9, 4, "yellow")
     spaced = V19_BODY.replace(") (", ")  (")  # not the canonical spacing: generic path, same result
     assert parse(spaced) == fast
+    assert parse(V19_BODY.replace("(ball) (post)", "(ball)(post)")) == fast
+    three = V19_BODY.replace("(ball) (post)", "(ball) (player) (post)")
+    assert (
+        parse(three).collision
+        == frozenset({"ball", "player", "post"})
+        == _parse_sense_body_generic(three).collision
+    )
+    for twice in ("(ball) (ball)", "(post) (ball) (post)"):
+        with pytest.raises(ProtocolError):
+            parse(V19_BODY.replace("(ball) (post)", twice))
+        with pytest.raises(ProtocolError):
+            parse(spaced.replace("(ball)  (post)", twice))  # generic path
 
 
 def test_sense_body_v17_and_v12_forms():
@@ -379,7 +391,7 @@ BAD = [
     "(sense_body 0)",
     "(sense_body 0 (view_mode high normal) (stamina 1 2 3))",
     V19_BODY.replace("(card yellow)", "(card blue)"),
-    V19_BODY.replace("(collision (ball)(post))", "(collision (dog))"),
+    V19_BODY.replace("(collision (ball) (post))", "(collision (dog))"),
     V19_BODY[:-1],
     "(hear)",
     "(hear 0 self)",

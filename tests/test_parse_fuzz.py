@@ -116,7 +116,7 @@ count = st.integers(0, 99999)
 )
 def test_sense_body_round_trip(ints, floats, mode, focus, collision, card):
     i, f = ints, [fmt(x) for x in floats]
-    col = "none" if not collision else "".join(f"({c})" for c in sorted(collision))
+    col = "none" if not collision else " ".join(f"({c})" for c in sorted(collision))  # as the server prints
     foc = "none" if focus is None else f"{focus[0]} {focus[1]}"
     text = (
         f"(sense_body {i[0]} (view_mode {mode[0]} {mode[1]}) (stamina {f[0]} {f[1]} {f[2]})"
