@@ -79,3 +79,35 @@ def test_live_see_and_fullstate_agree_with_the_pose(rcssserver, tmp_path):
     assert see.ball is not None
     assert see.ball.dist == pytest.approx(math.hypot(x0, y0), rel=0.06)
     assert see.ball.dir == round(math.degrees(math.atan2(-y0, -x0)))
+
+
+@pytest.mark.live
+@pytest.mark.parametrize("version", [17, 18])
+def test_live_older_protocols_parse(rcssserver, tmp_path, version):
+    """A v17 sense_body has no change_focus/focus_point (generic path); v18 has them (fast path)."""
+    port = free_udp_port_block(3)
+    args = [
+        f"server::port={port}", f"server::coach_port={port + 1}", f"server::olcoach_port={port + 2}",
+        "server::game_logging=false", "server::text_logging=false", "server::keepaway_logging=false",
+    ]  # fmt: skip
+    kinds: dict[type, object] = {}
+    with (
+        LocalServer(rcssserver, args, port, str(tmp_path)),
+        Connection("127.0.0.1", port, "PyTeam", version=version) as conn,
+    ):
+        conn.connect()
+        assert len(conn.params.types) == 18
+        deadline = time.monotonic() + 1.5
+        while time.monotonic() < deadline and not (m.SenseBody in kinds and m.See in kinds):
+            text = conn.recv(0.3)
+            if text is not None:
+                msg = parse(text)
+                kinds[type(msg)] = msg
+    sb = kinds[m.SenseBody]
+    assert isinstance(sb, m.SenseBody) and sb.stamina == 8000.0 and sb.capacity == 130600.0
+    if version == 17:
+        assert sb.change_focus_count is None and sb.focus_point_dist is None
+    else:
+        assert sb.change_focus_count == 0 and sb.focus_point_dist == 0.0
+    see = kinds[m.See]
+    assert isinstance(see, m.See) and len(see.flags) >= 5
