@@ -44,6 +44,7 @@ class BeliefWriter:
         self._rows: list[str] = []
         self._fh = self.path.open("w", encoding="utf-8")
         self._fh.write(HEADER + "\n")
+        self._fh.flush()
 
     def write(self, cycle: int, self_x: float, self_y: float, self_body: float,
               ball_x: float = math.nan, ball_y: float = math.nan, ball_conf: float = 0.0,
