@@ -95,19 +95,23 @@ class NGnetPositioner:
         eta, alpha = float(self.options["eta"]), float(self.options["alpha"])
         tol, cap = float(self.options["tol"]), int(self.options["max_epochs"])
         bmat = activations(self.centres, self.centres, self.sigma)
+        # grad E = B^T (B W - T) = G W - h with G = B^T B, h = B^T T: one small matmul per epoch.
+        gram = bmat.T @ bmat
+        h = bmat.T @ self.targets
         w = self.targets.copy()
         step = np.zeros_like(w)
         epoch = 0
-        bt = bmat.T.copy()
         for epoch in range(1, cap + 1):
-            step = alpha * step - eta * (bt @ (bmat @ w - self.targets))
+            step *= alpha
+            step -= eta * (gram @ w - h)
             w += step
-            if not np.isfinite(step).all() or np.abs(step).max() > 1e6:
+            biggest = float(np.abs(step).max())
+            if not biggest < 1e6:  # also catches NaN
                 raise FormationError(
                     f"NGnet training diverged at epoch {epoch} (eta {eta}, alpha {alpha}, "
                     f"sigma {self.sigma:.3g}); use a smaller eta"
                 )
-            if np.abs(step).max() < tol:
+            if biggest < tol:
                 break
         err = (bmat @ w - self.targets).reshape(len(w), self.n_players, 2)
         self.training_error = float(math.sqrt(np.mean(np.sum(err * err, axis=2))))
