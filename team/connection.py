@@ -12,7 +12,7 @@ import socket
 import time
 
 from team import messages as m
-from team.params import ParamSet, from_messages
+from team.params import ParamError, ParamSet, from_messages
 from team.parse import ProtocolError, parse
 
 log = logging.getLogger(__name__)
@@ -190,7 +190,12 @@ class Connection:
                 "parameters incomplete after the handshake (server_param %s, player_param %s, %d types)",
                 have["server"], have["player"], len(types),
             )  # fmt: skip
-        self.params = from_messages(msgs)
+        try:
+            self.params = from_messages(msgs)
+        except ParamError as exc:
+            raise ServerError(
+                f"rcssserver at {self.host}:{self.port} sent unusable parameters: {exc}"
+            ) from None
 
     # -------------------------------------------------------------------------------------------- traffic
 

@@ -197,6 +197,13 @@ def test_reconnect_and_unusable_replies(fake):
         conn.connect()
 
 
+def test_bad_parameter_values_are_a_server_error(fake):
+    srv = fake(burst=['(server_param (ball_size "big"))'])
+    with Connection("127.0.0.1", srv.port, "PyTeam", timeout=0.5) as conn, pytest.raises(ServerError) as info:
+        conn.connect()
+    assert "unusable parameters" in str(info.value) and "ball_size" in str(info.value)
+
+
 def test_unresolvable_host():
     want = r"cannot resolve rcssserver host 'no-such-host\.invalid'"
     with (
