@@ -412,3 +412,15 @@ def test_live_belief_matches_fullstate(rcssserver, tmp_path):
     assert sum(errs) / len(errs) < 0.12 and max(errs) < 0.5, (sum(errs) / len(errs), max(errs))
     assert max(berrs) < 2.0 and max(nerrs) < 0.01
     assert ball_errs and max(ball_errs) < 1.0
+
+
+def test_set_play_spots_and_right_side_initial_body():
+    wm = WorldModel("Us", side="l")
+    wm.update_init(m.InitReply("r", 5, "before_kick_off"))
+    assert wm.body == 180.0  # absolute 0 = facing our own goal for the right team
+    wm.ball.observe(1, 0, 0, 0, 0, 0, 0.0, 52.0, -33.0, None, None)  # ball around (44, -28)
+    wm.update_hear(m.Hear(10, "referee", None, None, "corner_kick_r"))  # our corner: their end, top
+    assert (wm.ball_x, wm.ball_y) == (51.5, -33.0)
+    wm.update_hear(m.Hear(20, "referee", None, None, "goal_kick_l"))  # their goal kick, far away
+    assert (wm.ball_x, wm.ball_y) == (51.5, -33.0)  # too far from the belief: kept, but stopped
+    assert (wm.ball_vx, wm.ball_vy) == (0.0, 0.0)

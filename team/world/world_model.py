@@ -48,6 +48,18 @@ def split_commands(text: str) -> list[tuple[str, list[str]]]:
     return out
 
 
+def set_play_spot(base: str, who: str | None, ball_y: float) -> tuple[float, float] | None:
+    """Where the referee puts the ball for a set play (our frame, y side from the belief), or None."""
+    sy = 1.0 if ball_y >= 0.0 else -1.0
+    if base == "kick_off":
+        return (0.0, 0.0)
+    if base == "corner_kick" and who is not None:
+        return (51.5 if who == "our" else -51.5, 33.0 * sy)
+    if base == "goal_kick" and who is not None:
+        return (-47.0 if who == "our" else 47.0, 9.16 * sy)
+    return None
+
+
 def _num(s: str) -> float:
     return float(s.strip("()lr"))
 
@@ -86,10 +98,16 @@ class WorldModel:
         self._normals = line_normals_for_side(side)
 
     def update_init(self, msg: m.InitReply) -> None:
-        """Side, uniform number and play mode from the init reply."""
+        """Side, uniform number and play mode from the init reply.
+
+        Both teams start with absolute body angle 0, so a right-side player faces its own goal (180 in our
+        frame) until it turns (doc §0).
+        """
         self._set_side(msg.side)
         self.unum = msg.unum
         self.game.set_mode(msg.playmode)
+        if self.me.pos_var > 100.0:  # nothing seen yet
+            self.me.body = angle_from_absolute(0.0, msg.side)
 
     def set_params(self, server: Any = None, player_types: dict[int, Any] | None = None) -> None:
         """Install server params and player types (team.params objects or dicts); keeps the own type id."""
@@ -189,8 +207,10 @@ class WorldModel:
         """Referee events change the game state (and place the ball at kick-off); others are kept in heard."""
         if h.sender == "referee" and not h.quoted and h.message is not None:
             self.game.referee(h.time, h.message)
-            if self.game.mode_base == "kick_off":
-                self.ball.place(0.0, 0.0)
+            spot = set_play_spot(self.game.mode_base, self.game.mode_side, self.ball.y)
+            if spot is not None and (self.ball.conf < 0.5 or math.hypot(
+                    spot[0] - self.ball.x, spot[1] - self.ball.y) < 15.0):
+                self.ball.place(*spot)
             elif self.game.dead_ball:
                 self.ball.stop()
         else:
