@@ -110,6 +110,22 @@ def turn_actual(moment: float, speed: float, inertia: float = 5.0, max_moment: f
     return m / (1.0 + inertia * speed)
 
 
+def bipedal_turn(pl: float, tl: float, pr: float, tr: float, effort: float,
+                 p: BodyParams = DEFAULT_BODY) -> float:
+    """Body rotation (deg, noise-free) of `(dash (l pl tl) (r pr tr))`: (a_l.e - a_r.e) / (2 player_size).
+
+    The server applies it only when the left leg dashed (doc §5.1 quirk); powers are clamped to [0, 100].
+    """
+    pl = min(max(pl, 0.0), p.max_dash_power)
+    pr = min(max(pr, 0.0), p.max_dash_power)
+    if pl <= 0.0:
+        return 0.0
+    k = effort * p.dash_power_rate
+    al = k * pl * dir_rate(tl, p.side_dash_rate, p.back_dash_rate) * math.cos(round(tl) * DEG)
+    ar = k * pr * dir_rate(tr, p.side_dash_rate, p.back_dash_rate) * math.cos(round(tr) * DEG)
+    return math.degrees((al - ar) / (2.0 * p.player_size))
+
+
 def turn_moment_for(angle: float, speed: float, inertia: float = 5.0, max_moment: float = 180.0) -> float:
     """Turn moment that rotates the body by `angle` deg at speed |v|, clamped to the allowed moment."""
     m = angle * (1.0 + inertia * speed)

@@ -8,6 +8,7 @@ from hypothesis import strategies as st
 
 from team.body import (
     BodyParams,
+    bipedal_turn,
     body_params_from,
     dash_accel,
     dir_rate,
@@ -44,6 +45,13 @@ def test_turn_doc_example():
     assert turn_actual(60, 0.378) == pytest.approx(20.75, abs=0.02)  # 60 / (1 + 5 * 0.378)
     assert turn_actual(400, 0.0) == 180.0
     assert turn_moment_for(20.76, 0.378) == pytest.approx(60, abs=0.01)
+
+
+def test_bipedal_turn_doc():
+    """Doc: (dash (l 100 0)) turned 58.5 deg (57.3 predicted), (r 100 0) 0, (l 100 0)(r -100 0) 62.3."""
+    assert bipedal_turn(100, 0, 0, 0, 1.0) == pytest.approx(57.2958, abs=1e-3)
+    assert bipedal_turn(0, 0, 100, 0, 1.0) == 0.0
+    assert bipedal_turn(100, 0, -100, 0, 1.0) == pytest.approx(57.2958, abs=1e-3)
 
 
 def test_dash_from_rest_doc():

@@ -424,3 +424,24 @@ def test_set_play_spots_and_right_side_initial_body():
     wm.update_hear(m.Hear(20, "referee", None, None, "goal_kick_l"))  # their goal kick, far away
     assert (wm.ball_x, wm.ball_y) == (51.5, -33.0)  # too far from the belief: kept, but stopped
     assert (wm.ball_vx, wm.ball_vy) == (0.0, 0.0)
+
+
+def test_note_commands_parses_what_was_sent():
+    wm = WorldModel("Us")
+    wm.note_commands(["(dash (l 60 0) (r 20 0))", "(turn_neck -20)"])
+    assert wm.me.pending == {"dash": (40.0,), "legs": (60.0, 0.0, 20.0, 0.0), "turn_neck": (-20.0,)}
+    wm.note_commands("(turn 35.2)(change_view wide)(say \"hi\")")
+    assert wm.me.pending == {"turn": (35.2,)}
+    wm.note_commands("(move -10 5)")
+    assert wm.me.pending == {"move": (-10.0, 5.0)}
+    wm.note_commands("(dash -30)")
+    assert wm.me.pending == {"dash": (0.0,)}
+
+
+def test_bipedal_dash_turns_the_tracked_body():
+    wm = WorldModel("Us")
+    wm.update_sense_body(_sb(1))
+    wm.note_commands("(dash (l 100 0))")
+    sb = m.SenseBody(2, "high", "normal", 7995.0, 1.0, 130550.0, 0.12, 0.0, 0.0, 0, 1, 0, 0, 0)
+    wm.update_sense_body(sb)
+    assert wm.body == pytest.approx(57.2958, abs=1e-3)

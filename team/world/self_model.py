@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import math
 
-from team.body import DEFAULT_BODY, BodyParams, turn_actual
+from team.body import DEFAULT_BODY, BodyParams, bipedal_turn, turn_actual
 from team.geometry import DEG, normalize_angle
 from team.world.localization import Pose
 
@@ -127,6 +127,9 @@ class SelfModel:
             self.pos_var += (0.1 * amount * k) ** 2 + (0.006 * k) ** 2 + (0.04 if self.collision else 0.0)
         # Stamina: the server reports stamina, effort, capacity; recovery is estimated.
         cost = pend.pop("dash")[0] if dashed and "dash" in pend else 0.0
+        legs = pend.pop("legs", None)
+        if dashed and legs is not None and legs[0] > 0.0:
+            self.body = normalize_angle(self.body + bipedal_turn(*legs, self.effort, p))
         if old is not None and self.stamina - cost <= p.stamina_threshold:
             self.recovery = max(0.5, self.recovery - 0.002)
         self.stamina = sb.stamina

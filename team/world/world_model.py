@@ -264,9 +264,12 @@ class WorldModel:
                     pend["move"] = (float(args[0]), float(args[1]))
                 elif name == "dash" and args:
                     if args[0].startswith("("):  # bipedal: cost is the mean of the clamped leg powers
-                        legs = [max(0.0, _num(args[i + 1])) for i, a in enumerate(args[:-1])
-                                if a in ("(l", "(r")]
-                        pend["dash"] = (sum(legs) / 2.0,)
+                        legs = {"l": (0.0, 0.0), "r": (0.0, 0.0)}
+                        for i, a in enumerate(args[:-2]):
+                            if a in ("(l", "(r"):
+                                legs[a[1]] = (max(0.0, min(100.0, _num(args[i + 1]))), _num(args[i + 2]))
+                        pend["dash"] = ((legs["l"][0] + legs["r"][0]) / 2.0,)
+                        pend["legs"] = (*legs["l"], *legs["r"])
                     else:
                         pend["dash"] = (min(max(float(args[0]), 0.0), 100.0),)
         except ValueError:
