@@ -122,8 +122,8 @@ class DelaunayPositioner:
     def _collinear(self) -> bool:
         """True when all samples lie within COLLINEAR_TOLERANCE of one line."""
         centred = self._pts - self._pts.mean(axis=0)
-        sv = np.linalg.svd(centred, compute_uv=False)
-        return bool(sv[1] / math.sqrt(len(self._pts)) < COLLINEAR_TOLERANCE)
+        _, _, vt = np.linalg.svd(centred)
+        return bool(np.abs(centred @ vt[1]).max() < COLLINEAR_TOLERANCE)
 
     def _build_line(self) -> None:
         """Piecewise-linear interpolation along the samples' line, clamped at the end samples."""

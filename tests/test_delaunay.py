@@ -377,3 +377,12 @@ def test_property_batch_equals_single_everywhere(data, seed) -> None:
     q = np.random.default_rng(seed).uniform(-120, 120, (200, 2))
     single = np.array([pos.positions(tuple(p)) for p in q])
     np.testing.assert_allclose(pos.positions(q), single, rtol=0, atol=1e-9)
+
+
+@pytest.mark.parametrize(("off", "mode"), [(1e-8, "line"), (1e-3, "triangles")])
+def test_collinearity_tolerance(off: float, mode: str) -> None:
+    balls = np.array([[0.0, 0.0], [10.0, 0.0], [20.0, 0.0], [5.0, off]])
+    vals = np.random.default_rng(6).uniform(-5, 5, (4, 11, 2))
+    pos = DelaunayPositioner(balls, vals)
+    assert pos.mode == mode
+    np.testing.assert_allclose(pos.positions(balls), vals, atol=1e-9)
