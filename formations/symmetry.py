@@ -74,7 +74,9 @@ def mirror_samples(formation: Formation, keep: str = "positive") -> Formation:
     mp = mirror_players(players[src], partner)
     new_balls = np.concatenate([balls[kept], mb])
     new_players = np.concatenate([players[kept], mp])
-    out = dataclasses.replace(formation, balls=new_balls, players=new_players)
+    out = dataclasses.replace(
+        formation, balls=new_balls, players=new_players, options=dict(formation.options)
+    )
     out.invalidate()
     return out
 
