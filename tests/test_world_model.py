@@ -445,3 +445,24 @@ def test_bipedal_dash_turns_the_tracked_body():
     sb = m.SenseBody(2, "high", "normal", 7995.0, 1.0, 130550.0, 0.12, 0.0, 0.0, 0, 1, 0, 0, 0)
     wm.update_sense_body(sb)
     assert wm.body == pytest.approx(57.2958, abs=1e-3)
+
+
+def test_ball_not_seen_where_believed_loses_confidence():
+    wm = _origin_world()
+    wm.update_sense_body(_sb(1))
+    wm.me.x = wm.me.y = 0.0
+    wm.update_see(m.See(1, [], [], [], m.SeenBall(10.0, 0.0, 0.0, 0.0), [], []))
+    assert wm.ball_conf == 1.0
+    wm.update_sense_body(_sb(2))
+    wm.me.x = wm.me.y = 0.0
+    wm.update_see(m.See(2, [], [], [], None, [], []))  # looking straight at it: not there
+    assert wm.ball_conf <= 0.1
+    wm2 = _origin_world()
+    wm2.update_sense_body(_sb(1))
+    wm2.me.x = wm2.me.y = 0.0
+    wm2.update_see(m.See(1, [], [], [], m.SeenBall(10.0, 0.0, 0.0, 0.0), [], []))
+    wm2.update_sense_body(_sb(2))
+    wm2.me.x = wm2.me.y = 0.0
+    wm2.me.neck = 90.0  # now looking away: no information about the ball
+    wm2.update_see(m.See(2, [], [], [], None, [], []))
+    assert wm2.ball_conf > 0.5

@@ -197,9 +197,19 @@ class WorldModel:
             b = see.ball
             self.ball.observe(c, me.x, me.y, head, me.vx, me.vy, svar, b.dist, b.dir, b.distchg, b.dirchg)
         else:
+            near = False
             for u in see.unknown:
                 if u.kind == "B":
                     self.ball.observe_near(c, me.x, me.y, head, u.dist, u.dir, svar)
+                    near = True
+            if not near and self.ball.known:
+                # Negative information: the believed ball lies well inside the cone but was not seen.
+                b = self.ball
+                rel = normalize_angle(math.degrees(math.atan2(b.y - me.y, b.x - me.x)) - head)
+                spread = 3.0 * b.pos_err + me.pos_err
+                margin = 5.0 + math.degrees(math.atan2(spread, max(self.ball_dist, 1.0)))
+                if abs(rel) < me.view_angle / 2.0 - margin:
+                    b.conf = min(b.conf, 0.1)
         if see.players:
             self.players.observe(c, me.x, me.y, head, me.vx, me.vy, svar, see.players)
 
