@@ -61,6 +61,19 @@ class CycleTimer:
         if cycle is not None:
             self.cycle.append(cycle)
 
+    def dump(self, path: str | Path) -> None:
+        """Raw per-cycle times for benchmarks: float64 rows (decision cpu, decision wall, cycle cpu) in s."""
+        import numpy as np
+
+        n = len(self.cpu)
+        rows = np.full((n, 3), np.nan)
+        rows[:, 0] = self.cpu
+        rows[:, 1] = self.wall
+        cyc = self.cycle[-n:] if self.cycle else []
+        if cyc:
+            rows[n - len(cyc) :, 2] = cyc
+        rows.tofile(str(path))
+
     def summary(self) -> str:
         """'decision timing: cycles=N cpu_mean_ms=.. cpu_p99_ms=.. wall_.. cycle_cpu_mean_ms=.. ..'."""
         n = len(self.cpu)
@@ -407,6 +420,9 @@ def run_player(args: argparse.Namespace) -> int:
         status = 2
     finally:
         timing_log.info("%s", loop.timer.summary())
+        if args.log_dir:
+            with contextlib.suppress(OSError):
+                loop.timer.dump(Path(args.log_dir) / f"{team}-{unum}.timing")
         with contextlib.suppress(OSError):
             conn.bye()
         if belief is not None:
