@@ -120,6 +120,18 @@ def test_reaches_target_with_noise(x, y, body, tx, ty, seed):
     assert math.hypot(sim.x - tx, sim.y - ty) <= 1.5
 
 
+@settings(max_examples=40, deadline=None)
+@given(coord, ycoord, angle, st.floats(-3, 3), st.floats(-3, 3), st.floats(0, 0.6), angle)
+def test_reaches_near_target_from_a_moving_start(x, y, body, dx, dy, speed, vdir):
+    """Starting with velocity (e.g. overshooting) towards a close target: no turn dithering, quick stop."""
+    sim = Sim(x, y, body, noise=True, seed=1)
+    sim.vx, sim.vy = speed * math.cos(math.radians(vdir)), speed * math.sin(math.radians(vdir))
+    arrived_at, turns_after, _ = _run(sim, x + dx, y + dy, 40)
+    assert arrived_at is not None and arrived_at <= _bound(math.hypot(dx, dy), 180.0) + 4
+    assert turns_after == 0
+    assert math.hypot(sim.x - x - dx, sim.y - y - dy) <= 1.5
+
+
 @settings(max_examples=30, deadline=None)
 @given(coord, ycoord, angle, coord, ycoord, st.floats(2401, 4000))
 def test_stamina_never_below_threshold(x, y, body, tx, ty, stamina):
