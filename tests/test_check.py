@@ -67,7 +67,7 @@ def kinds(findings: list[Finding], kind: str) -> list[Finding]:
 
 
 def test_affine_preconditions_hold() -> None:
-    """The clean fixture really is clean: on the pitch, players >= 2 m apart, all maps orientation-positive."""
+    """The clean fixture is clean: on the pitch, players >= 2 m apart, all maps orientation-positive."""
     f = affine_formation()
     p = f.players
     assert np.all(np.abs(p[..., 0]) <= 52.5) and np.all(np.abs(p[..., 1]) <= 34)
@@ -224,7 +224,7 @@ def test_helios_normal_findings(helios) -> None:  # type: ignore[no-untyped-def]
     assert not has_errors(findings)
     counts = summary(findings)
     assert counts["warning"]["fold"] > 0 and counts["warning"]["asymmetry"] > 0
-    # Sample 2 (ball at the centre spot): the centre forward stands off the axis, so its mirror is off by 2|y|.
+    # Sample 2 (ball on the centre spot): the centre forward stands off the axis: its mirror is off by 2|y|.
     s2 = raw["data"][2]
     assert (s2["ball"]["x"], s2["ball"]["y"]) == (0.0, 0.0)
     asym = {x.samples[0]: x for x in kinds(findings, "asymmetry")}
@@ -243,8 +243,8 @@ def test_helios_fold_ratios_match_finite_difference_jacobians(helios) -> None:  
     for t in tris[:: max(1, len(tris) // 40)]:
         c = f.balls[t].mean(axis=0)
         p0 = pos.positions(c)
-        jx = (pos.positions(c + (h, 0)) - p0) / h
-        jy = (pos.positions(c + (0, h)) - p0) / h
+        jx = (pos.positions(c + np.array([h, 0.0])) - p0) / h
+        jy = (pos.positions(c + np.array([0.0, h])) - p0) / h
         det = jx[:, 0] * jy[:, 1] - jx[:, 1] * jy[:, 0]
         key = tuple(int(i) for i in t)
         for j in range(11):
