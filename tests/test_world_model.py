@@ -466,3 +466,12 @@ def test_ball_not_seen_where_believed_loses_confidence():
     wm2.me.neck = 90.0  # now looking away: no information about the ball
     wm2.update_see(m.See(2, [], [], [], None, [], []))
     assert wm2.ball_conf > 0.5
+
+
+def test_look_at_accounts_for_this_cycles_turn():
+    from team.skills.neck import look_at
+
+    wm = _origin_world()
+    assert look_at(wm, 0.0, 10.0) == "(turn_neck 90)"  # +y is to the right (clockwise)
+    assert look_at(wm, 0.0, 10.0, "(turn 90)") is None  # the body turn does it (v = 0: full moment)
+    assert look_at(wm, -10.0, 0.0) == "(turn_neck 90)" or look_at(wm, -10.0, 0.0) == "(turn_neck -90)"
