@@ -1,0 +1,312 @@
+"""Ball interception: the earliest cycle at which a player can have the ball within reach (doc §5.1, §5.3).
+
+Model (noise-free server physics). The ball follows b_n = b_0 + v_0 (1 - d^n) / (1 - d). A player that turns
+for t cycles and then dashes k = n - t cycles straight along a unit vector e ends at
+
+    p_n = p_0 + u_0 (1 - q^n) / (1 - q) + e * rate * a * G(k),   G(k) = sum_{j=1..k} (1 - q^j) / (1 - q)
+
+(q = player decay, a = full-power accel, rate = v19 dir_rate of the dash direction relative to the body). This
+superposition is exact while the speed cap does not bite; ``a`` is limited to speed_max * (1 - q) so that it
+never does (rcssserver draws its types so that this holds anyway). Turn j rotates at most
+max_moment / (1 + inertia * |u_0| q^j). Reduced dash power reaches any point of the segment, so cycle n is
+feasible when |b_n - inertia_n| - radius <= rate * a * G(k) for some turn count t and either facing (dash
+forward) or turning the back to the ball (dash backwards). A skip-ahead bound on how fast that gap can close
+keeps the search to a handful of evaluations per player.
+
+Cycle convention: n = number of server steps from now; 0 = the ball is within reach right now.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterable, Sequence
+from typing import Any, NamedTuple
+
+from team.geometry import RAD
+
+MAX_CYCLE = 100  # search horizon (the ball has lost 99.8% of its speed by then)
+NEVER = 1000  # cycle reported when the player cannot reach the ball within the horizon
+SELF_MARGIN = -0.1  # own reach: stay a little inside the kickable area (movement noise)
+OPPONENT_MARGIN = 0.2  # opponents: unknown type, assume a slightly longer reach (conservative for us)
+_ROUND_SAFETY = 0.985  # reach factor when the dash direction is not 0/180 (1 deg rounding of the dash angle)
+_MAX_TURNS = 3
+
+
+class MoveModel(NamedTuple):
+    """Precomputed movement tables of one player type (at a given effort)."""
+
+    accel: float  # full-power forward accel, capped so the speed cap never bites
+    decay: float  # player_decay
+    inertia: float  # inertia_moment
+    max_moment: float
+    radius: float  # kickable area (centre distance)
+    side_rate: float
+    back_rate: float
+    vstep: float  # accel / (1 - decay): bound on the growth of the dash reach per cycle
+    reach: tuple[float, ...]  # reach[k] = accel * G(k): straight full-power dash distance from rest
+    coast: tuple[float, ...]  # coast[n] = (1 - decay^n) / (1 - decay)
+    pdecay: tuple[float, ...]  # decay^n
+
+
+class BallTable(NamedTuple):
+    """Geometric series of one ball decay."""
+
+    decay: float
+    path: tuple[float, ...]  # (1 - d^n) / (1 - d)
+    power: tuple[float, ...]  # d^n
+
+
+def _attr(obj: Any, name: str, default: float) -> float:
+    """Attribute or mapping entry of a params object, else default."""
+    if obj is None:
+        return default
+    v = obj.get(name, default) if isinstance(obj, dict) else getattr(obj, name, default)
+    return float(v)
+
+
+def build_move_model(ptype: Any = None, effort: float | None = None, server: Any = None,
+                     horizon: int = MAX_CYCLE) -> MoveModel:
+    """MoveModel from a PlayerType / BodyParams / dict (None -> default type 0) and an optional effort."""
+    dpr = _attr(ptype, "dash_power_rate", 0.006)
+    eff = _attr(ptype, "effort_max", 1.0) if effort is None else float(effort)
+    decay = _attr(ptype, "player_decay", 0.4)
+    vmax = _attr(ptype, "player_speed_max", 1.05)
+    inertia = _attr(ptype, "inertia_moment", 5.0)
+    size = _attr(ptype, "player_size", 0.3)
+    margin = _attr(ptype, "kickable_margin", 0.7)
+    ball_size = _attr(ptype, "ball_size", _attr(server, "ball_size", 0.085))
+    max_power = _attr(ptype, "max_dash_power", _attr(server, "max_dash_power", 100.0))
+    accel_max = _attr(server, "player_accel_max", _attr(ptype, "player_accel_max", 1.0))
+    max_moment = _attr(server, "maxmoment", _attr(ptype, "max_moment", 180.0))
+    side = _attr(server, "side_dash_rate", _attr(ptype, "side_dash_rate", 0.4))
+    back = _attr(server, "back_dash_rate", _attr(ptype, "back_dash_rate", 0.7))
+    a = min(max_power * dpr * eff, accel_max, vmax * (1.0 - decay))
+    reach = [0.0]
+    coast = [0.0]
+    pdec = [1.0]
+    w = 0.0  # speed after k dashes (before decay) from rest
+    u = 0.0
+    for _ in range(horizon + 1):
+        w = u + a
+        reach.append(reach[-1] + w)
+        u = w * decay
+        coast.append(coast[-1] + pdec[-1])
+        pdec.append(pdec[-1] * decay)
+    return MoveModel(a, decay, inertia, max_moment, size + ball_size + margin, side, back,
+                     a / (1.0 - decay), tuple(reach), tuple(coast), tuple(pdec))
+
+
+def build_ball_table(decay: float = 0.94, horizon: int = MAX_CYCLE) -> BallTable:
+    """Geometric-series tables of the ball path for `decay`."""
+    path = [0.0]
+    power = [1.0]
+    for _ in range(horizon + 1):
+        path.append(path[-1] + power[-1])
+        power.append(power[-1] * decay)
+    return BallTable(decay, tuple(path), tuple(power))
+
+
+DEFAULT_MODEL = build_move_model()
+DEFAULT_BALL = build_ball_table()
+_model_cache: dict[int, tuple[Any, float | None, MoveModel]] = {}
+_ball_cache: dict[float, BallTable] = {0.94: DEFAULT_BALL}
+
+
+def move_model(ptype: Any = None, effort: float | None = None) -> MoveModel:
+    """Cached MoveModel of a player type object (by identity) at `effort` (None = the type's effort_max)."""
+    if ptype is None and effort is None:
+        return DEFAULT_MODEL
+    if isinstance(ptype, MoveModel):
+        return ptype
+    hit = _model_cache.get(id(ptype))
+    if hit is not None and hit[0] is ptype and hit[1] == effort:
+        return hit[2]
+    mm = build_move_model(ptype, effort)
+    if len(_model_cache) > 256:
+        _model_cache.clear()
+    _model_cache[id(ptype)] = (ptype, effort, mm)
+    return mm
+
+
+def ball_table(decay: float = 0.94) -> BallTable:
+    """Cached BallTable for `decay`."""
+    bt = _ball_cache.get(decay)
+    if bt is None:
+        bt = _ball_cache[decay] = build_ball_table(decay)
+    return bt
+
+
+def ball_at(ball_pos: Sequence[float], ball_vel: Sequence[float], n: int,
+            decay: float = 0.94) -> tuple[float, float]:
+    """Ball position after n steps without kicks (closed form)."""
+    if n <= 0:
+        return (float(ball_pos[0]), float(ball_pos[1]))
+    f = (1.0 - decay**n) / (1.0 - decay)
+    return (ball_pos[0] + ball_vel[0] * f, ball_pos[1] + ball_vel[1] * f)
+
+
+def _dir_rate(a: float, side: float, back: float) -> float:
+    """v19 dash efficiency for |dash direction| a in [0, 180]."""
+    if a <= 90.0:
+        return side + (1.0 - side) * (1.0 - a / 90.0)
+    return back - (back - side) * (1.0 - (a - 90.0) / 90.0)
+
+
+def _search(bx: float, by: float, bvx: float, bvy: float, px: float, py: float, pvx: float, pvy: float,
+            body: float | None, mm: MoveModel, radius: float, bt: BallTable,
+            max_cycle: int) -> int:
+    """Earliest feasible cycle (see module doc), or NEVER."""
+    path = bt.path
+    bpow = bt.power
+    reach = mm.reach
+    coast = mm.coast
+    pdec = mm.pdecay
+    horizon = min(max_cycle, len(path) - 2, len(reach) - 2)
+    bs = math.sqrt(bvx * bvx + bvy * bvy)
+    ps = math.sqrt(pvx * pvx + pvy * pvy)
+    vstep = mm.vstep
+    cum: list[float] | None = None
+    n = 0
+    while n <= horizon:
+        f = path[n]
+        c = coast[n]
+        dx = bx + bvx * f - px - pvx * c
+        dy = by + bvy * f - py - pvy * c
+        need = math.sqrt(dx * dx + dy * dy) - radius
+        gap = need - reach[n]
+        if gap > 0.0:
+            n += max(1, math.ceil(gap / (bs * bpow[n] + ps * pdec[n] + vstep)))
+            continue
+        if need <= 0.0 or body is None:
+            return n
+        # Turn cost: the dash direction e points from the inertia point to the ball at cycle n.
+        ang = abs((math.atan2(dy, dx) * RAD - body + 180.0) % 360.0 - 180.0)
+        if cum is None:
+            cum = [0.0]
+            s = ps
+            for _ in range(_MAX_TURNS):
+                cum.append(cum[-1] + mm.max_moment / (1.0 + mm.inertia * s))
+                s *= mm.decay
+        side = mm.side_rate
+        back = mm.back_rate
+        bang = 180.0 - ang
+        for t in range(min(_MAX_TURNS, n) + 1):
+            k = n - t
+            r = reach[k]
+            if r < need:
+                break
+            turned = cum[t]
+            alpha = ang - turned
+            if alpha <= 0.0:
+                return n  # facing the ball: dash straight ahead at rate 1
+            if _dir_rate(alpha, side, back) * _ROUND_SAFETY * r >= need:
+                return n
+            beta = bang - turned  # turning the back towards the ball and dashing backwards
+            if beta <= 0.0:
+                if back * r >= need:
+                    return n
+            elif _dir_rate(180.0 - beta, side, back) * _ROUND_SAFETY * r >= need:
+                return n
+        n += 1
+    return NEVER
+
+
+def intercept(
+    ball_pos: Sequence[float],
+    ball_vel: Sequence[float],
+    player_pos: Sequence[float],
+    player_vel: Sequence[float] = (0.0, 0.0),
+    body: float | None = None,
+    ptype: Any = None,
+    *,
+    margin: float = 0.0,
+    effort: float | None = None,
+    ball_decay: float = 0.94,
+    max_cycle: int = MAX_CYCLE,
+) -> tuple[int, tuple[float, float]]:
+    """(cycle, ball point) at which the player can first have the ball within kickable_area + margin.
+
+    Velocities are as reported (already decayed: the next step moves by them). ``body`` in degrees (None =
+    unknown: no turn cost). ``ptype``: PlayerType, BodyParams, dict, a MoveModel or None (default type).
+    Returns (NEVER, ball position at max_cycle) when unreachable within max_cycle.
+    """
+    mm = ptype if isinstance(ptype, MoveModel) else move_model(ptype, effort)
+    bt = DEFAULT_BALL if ball_decay == 0.94 else ball_table(ball_decay)
+    bx, by = ball_pos[0], ball_pos[1]
+    bvx, bvy = ball_vel[0], ball_vel[1]
+    n = _search(bx, by, bvx, bvy, player_pos[0], player_pos[1], player_vel[0], player_vel[1], body, mm,
+                mm.radius + margin, bt, max_cycle)
+    f = bt.path[min(n, max_cycle, len(bt.path) - 1)]
+    return (n, (bx + bvx * f, by + bvy * f))
+
+
+def intercept_cycle(
+    ball_pos: Sequence[float],
+    ball_vel: Sequence[float],
+    player_pos: Sequence[float],
+    player_vel: Sequence[float] = (0.0, 0.0),
+    body: float | None = None,
+    ptype: Any = None,
+    *,
+    margin: float = 0.0,
+    effort: float | None = None,
+    ball_decay: float = 0.94,
+    max_cycle: int = MAX_CYCLE,
+) -> int:
+    """Earliest cycle only (see ``intercept``); NEVER when unreachable within max_cycle."""
+    mm = ptype if isinstance(ptype, MoveModel) else move_model(ptype, effort)
+    bt = DEFAULT_BALL if ball_decay == 0.94 else ball_table(ball_decay)
+    return _search(ball_pos[0], ball_pos[1], ball_vel[0], ball_vel[1], player_pos[0], player_pos[1],
+                   player_vel[0], player_vel[1], body, mm, mm.radius + margin, bt, max_cycle)
+
+
+def fastest(
+    tracks: Iterable[Any],
+    ball_pos: Sequence[float],
+    ball_vel: Sequence[float],
+    ptype: Any = None,
+    *,
+    margin: float = 0.0,
+    ball_decay: float = 0.94,
+    max_cycle: int = MAX_CYCLE,
+) -> tuple[Any | None, int, tuple[float, float]]:
+    """(track, cycle, point) of the track (anything with x, y, vx, vy, body) that reaches the ball first.
+
+    All tracks share one movement model (``ptype``; default type when None). (None, NEVER, ...) when empty.
+    """
+    mm = ptype if isinstance(ptype, MoveModel) else move_model(ptype)
+    bt = DEFAULT_BALL if ball_decay == 0.94 else ball_table(ball_decay)
+    bx, by = ball_pos[0], ball_pos[1]
+    bvx, bvy = ball_vel[0], ball_vel[1]
+    radius = mm.radius + margin
+    best = None
+    best_n = NEVER
+    for t in tracks:
+        n = _search(bx, by, bvx, bvy, t.x, t.y, t.vx, t.vy, t.body, mm, radius, bt,
+                    min(max_cycle, best_n))
+        if n < best_n:
+            best, best_n = t, n
+    f = bt.path[min(best_n, max_cycle, len(bt.path) - 1)]
+    return (best, best_n, (bx + bvx * f, by + bvy * f))
+
+
+def self_intercept(world: Any, margin: float = SELF_MARGIN) -> tuple[int, tuple[float, float]]:
+    """Own interception (cycle, point) from a WorldModel, with the own type and current effort."""
+    me = world.me
+    b = world.ball
+    mm = move_model(me.params, me.effort)
+    return intercept((b.x, b.y), (b.vx, b.vy), (me.x, me.y), (me.vx, me.vy), me.body, mm, margin=margin,
+                     ball_decay=b.decay)
+
+
+def fastest_teammate(world: Any, margin: float = 0.0) -> tuple[Any | None, int, tuple[float, float]]:
+    """(track, cycle, point) of the teammate (not self) who reaches the ball first; default type model."""
+    b = world.ball
+    return fastest(world.teammates, (b.x, b.y), (b.vx, b.vy), margin=margin, ball_decay=b.decay)
+
+
+def fastest_opponent(world: Any,
+                     margin: float = OPPONENT_MARGIN) -> tuple[Any | None, int, tuple[float, float]]:
+    """(track, cycle, point) of the opponent who reaches the ball first; default type plus a reach margin."""
+    b = world.ball
+    return fastest(world.opponents, (b.x, b.y), (b.vx, b.vy), margin=margin, ball_decay=b.decay)
