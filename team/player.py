@@ -292,8 +292,9 @@ class PlayerLoop:
             kind = self.handle(text)
             if kind is m.See:
                 deadline = 0.0  # the see is in: drain the rest without waiting
-            elif kind is m.SenseBody:
-                pass  # a late cycle: act on the newest state
+            elif kind is m.Think:  # the server is in synch mode after all: answer the think
+                self._synch_cycle()
+                return
         if self.decided_stamp != self.sense_count:
             self.act()
 
