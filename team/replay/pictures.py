@@ -12,13 +12,6 @@ from team.replay.rcg import GameLog, LogError, ShowFrame, slot_index
 
 HALF_LENGTH = 52.5
 HALF_WIDTH = 34.0
-PENALTY_LENGTH = 16.5
-PENALTY_HALF_WIDTH = 20.16
-GOAL_AREA_LENGTH = 5.5
-GOAL_AREA_HALF_WIDTH = 9.16
-GOAL_HALF_WIDTH = 7.01
-GOAL_DEPTH = 2.44
-CIRCLE_R = 9.15
 LEFT_COLOUR = "#f2d024"
 RIGHT_COLOUR = "#d43b3b"
 
@@ -34,32 +27,14 @@ def _pyplot() -> Any:
     return plt
 
 
-def draw_pitch(ax: Any, margin: float = 4.0, grass: str = "#3a8f3a", line: str = "white") -> None:
-    """Draw the rcssserver pitch on a matplotlib Axes in ABSOLUTE coordinates (+y down, as on a monitor)."""
-    from matplotlib.patches import Arc, Circle, Rectangle
+def draw_pitch(ax: Any, grass: str = "#3a8f3a", line: str = "white") -> None:
+    """Draw the pitch on a matplotlib Axes in ABSOLUTE coordinates (+y down, as on a monitor).
 
-    ax.set_facecolor(grass)
-    kw = {"fill": False, "edgecolor": line, "linewidth": 1.2}
-    ax.add_patch(Rectangle((-HALF_LENGTH, -HALF_WIDTH), 2 * HALF_LENGTH, 2 * HALF_WIDTH, **kw))
-    ax.plot([0, 0], [-HALF_WIDTH, HALF_WIDTH], color=line, linewidth=1.2)
-    ax.add_patch(Circle((0, 0), CIRCLE_R, **kw))
-    ax.add_patch(Circle((0, 0), 0.3, color=line))
-    for s in (-1, 1):
-        x_line = s * HALF_LENGTH
-        ax.add_patch(Rectangle((x_line - (PENALTY_LENGTH if s > 0 else 0), -PENALTY_HALF_WIDTH),
-                               PENALTY_LENGTH, 2 * PENALTY_HALF_WIDTH, **kw))
-        ax.add_patch(Rectangle((x_line - (GOAL_AREA_LENGTH if s > 0 else 0), -GOAL_AREA_HALF_WIDTH),
-                               GOAL_AREA_LENGTH, 2 * GOAL_AREA_HALF_WIDTH, **kw))
-        ax.add_patch(Rectangle((x_line if s > 0 else x_line - GOAL_DEPTH, -GOAL_HALF_WIDTH), GOAL_DEPTH,
-                               2 * GOAL_HALF_WIDTH, fill=True, facecolor="#dddddd", edgecolor=line))
-        ax.add_patch(Circle((x_line - s * 11.0, 0), 0.3, color=line))
-        ax.add_patch(Arc((x_line - s * 11.0, 0), 2 * CIRCLE_R, 2 * CIRCLE_R,
-                         theta1=(-53 if s < 0 else 127), theta2=(53 if s < 0 else 233), **kw))
-    ax.set_xlim(-HALF_LENGTH - margin, HALF_LENGTH + margin)
-    ax.set_ylim(HALF_WIDTH + margin, -HALF_WIDTH - margin)  # +y down
-    ax.set_aspect("equal")
-    ax.set_xticks([])
-    ax.set_yticks([])
+    Delegates to :func:`formations.plot.draw_pitch` so formation and replay pictures look the same.
+    """
+    from formations.plot import draw_pitch as formations_draw_pitch
+
+    formations_draw_pitch(ax, grass=grass, line=line)
 
 
 def find_frame(game: GameLog, cycle: int, stime: int = 0) -> ShowFrame:
