@@ -5,7 +5,10 @@ from __future__ import annotations
 import gzip
 import json
 import os
+import re
+import socket
 import subprocess
+import time
 from pathlib import Path
 
 import pytest
@@ -18,11 +21,9 @@ from team.server import free_udp_port_block
 pytestmark = pytest.mark.live
 
 
-def run_empty_game(server: str, workdir: Path, version: int, compress: bool = False) -> tuple[Path, Path]:
-    """Run an empty synch-mode game of 30 cycles; return the (rcg, rcl) paths."""
-    port = free_udp_port_block(3)
-    name = f"v{version}".replace("-", "m")
-    args = [server, f"server::port={port}", f"server::coach_port={port + 1}",
+def server_args(server: str, port: int, workdir: Path, version: int, name: str, compress: bool) -> list[str]:
+    """rcssserver arguments for a 30-cycle synch-mode half logged into ``workdir`` as ``name``."""
+    return [server, f"server::port={port}", f"server::coach_port={port + 1}",
             f"server::olcoach_port={port + 2}", "server::synch_mode=true", "server::auto_mode=true",
             "server::half_time=3", "server::nr_normal_halfs=1", "server::nr_extra_halfs=0",
             "server::penalty_shoot_outs=false", "server::connect_wait=5", "server::game_over_wait=5",
@@ -32,6 +33,13 @@ def run_empty_game(server: str, workdir: Path, version: int, compress: bool = Fa
             "server::keepaway_logging=false", "server::game_log_fixed=true",
             f"server::game_log_fixed_name={name}", "server::text_log_fixed=true",
             f"server::text_log_fixed_name={name}", "server::record_messages=true"]
+
+
+def run_empty_game(server: str, workdir: Path, version: int, compress: bool = False) -> tuple[Path, Path]:
+    """Run an empty synch-mode game of 30 cycles; return the (rcg, rcl) paths."""
+    port = free_udp_port_block(3)
+    name = f"v{version}".replace("-", "m")
+    args = server_args(server, port, workdir, version, name, compress)
     env = {**os.environ, "HOME": str(workdir)}
     proc = subprocess.Popen(args, cwd=workdir, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     try:
@@ -47,7 +55,7 @@ def run_empty_game(server: str, workdir: Path, version: int, compress: bool = Fa
 
 def test_live_json_against_raw_json(rcssserver: str, tmp_path: Path) -> None:
     rcg, rcl = run_empty_game(rcssserver, tmp_path, -1)
-    raw = json.loads(rcg.read_text())  # the whole small file, with the standard parser
+    raw = json.loads(rcg.read_text(errors="replace"))  # the whole small file, with the standard parser
     shows = [r["show"] for r in raw if "show" in r]
     game = read_rcg(rcg)
     assert game.version == -1 and game.server_param["game_log_version"] == -1
@@ -86,3 +94,81 @@ def test_live_text_versions(rcssserver: str, tmp_path: Path, version: int, compr
             assert frames[5].state[i] == 0 and tuple(frames[5].pos[i]) == (sign * 3 * unum, -37.0)
     s = match_stats(rcg)
     assert s.score == (0, 0) and s.touches == 0 and s.shows == len(frames)
+
+
+def run_trainer_goal_game(server: str, workdir: Path, version: int) -> tuple[Path, Path]:
+    """An empty game driven by a trainer (offline coach): kick off, play_on at T 3, the ball moved into
+    the right goal at T 6, so the referee calls goal_l at T 7 and the clock stops for the goal pause."""
+    port = free_udp_port_block(3)
+    name = f"t{version}".replace("-", "m")
+    args = server_args(server, port, workdir, version, name, False)
+    args = [a for a in args if not a.startswith("server::connect_wait")]
+    args += ["server::connect_wait=100000", "server::coach=true", "server::coach_w_referee=true"]
+    env = {**os.environ, "HOME": str(workdir)}
+    proc = subprocess.Popen(args, cwd=workdir, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+    sock.settimeout(0.5)
+    try:
+        addr = ("127.0.0.1", port + 1)
+        for _ in range(40):
+            sock.sendto(b"(init (version 19))\0", addr)
+            try:
+                _, addr = sock.recvfrom(8192)
+                break
+            except TimeoutError:
+                continue
+        else:
+            pytest.fail("trainer could not connect")
+        sock.sendto(b"(eye on)\0", addr)
+        sock.sendto(b"(start)\0", addr)
+        moved = False
+        deadline = time.monotonic() + 60
+        while proc.poll() is None and time.monotonic() < deadline:
+            try:
+                msg, _ = sock.recvfrom(65536)
+            except TimeoutError:
+                continue
+            m = re.match(rb"\(see_global (\d+)", msg)
+            if not m:
+                continue
+            t = int(m.group(1))
+            if t == 3 and not moved:
+                sock.sendto(b"(change_mode play_on)\0", addr)
+            elif t == 6 and not moved:
+                sock.sendto(b"(move (ball) 53 0)\0", addr)
+                moved = True
+            sock.sendto(b"(done)\0", addr)
+        proc.wait(timeout=30)
+    finally:
+        sock.close()
+        if proc.poll() is None:
+            proc.kill()
+            proc.wait()
+    return workdir / f"{name}.rcg", workdir / f"{name}.rcl"
+
+
+def test_live_goal_pause_stime(rcssserver: str, tmp_path: Path) -> None:
+    """The server's own JSON stime equals our repeated-T count, and the text log agrees."""
+    (tmp_path / "json").mkdir()
+    rcg, _ = run_trainer_goal_game(rcssserver, tmp_path / "json", -1)
+    # errors="replace": with record_messages the server logs stray bytes after "(start)"
+    raw = [r["show"] for r in json.loads(rcg.read_text(errors="replace")) if "show" in r]
+    assert max(r.get("stime", 0) for r in raw) > 10  # the goal pause happened
+    frames = list(read_rcg(rcg))
+    last, count = None, 0
+    for f, r in zip(frames, raw, strict=True):
+        count = count + 1 if r["time"] == last else 0
+        last = r["time"]
+        assert f.stime == r.get("stime", 0) == count
+    s = match_stats(rcg)
+    assert s.score == (0, 0)  # a team without a name gets no point: the referee says goal_l_0
+    assert s.playmode_shows["goal_l"] == sum(1 for f in frames if f.playmode == "goal_l") > 10
+
+    (tmp_path / "text").mkdir()
+    rcg6, rcl6 = run_trainer_goal_game(rcssserver, tmp_path / "text", 6)
+    frames6 = list(read_rcg(rcg6))
+    assert [(f.time, f.stime, f.playmode) for f in frames6] == [(f.time, f.stime, f.playmode) for f in frames]
+    calls = [(e.time, e.stoppage, e.referee) for e in read_rcl(rcl6) if e.kind == "referee"]
+    assert (7, 0, "goal_l_0") in calls
+    shows_at_7 = sum(1 for f in frames6 if f.time == 7)
+    assert any(c == (7, shows_at_7, "kick_off_r") for c in calls), calls
