@@ -7,8 +7,10 @@ Prints wall times and the ratio to the shell baseline measured in the same run.
 from __future__ import annotations
 
 import argparse
+import json
 import subprocess
 import sys
+import tempfile
 import time
 from pathlib import Path
 
@@ -32,6 +34,40 @@ def shell_baseline(path: Path) -> tuple[float, int]:
     t0 = time.perf_counter()
     r = subprocess.run(f"{cat} '{path}' | wc -l", shell=True, capture_output=True, text=True, check=True)
     return time.perf_counter() - t0, int(r.stdout.split()[0])
+
+
+def to_json_log(rcg: Path, out: Path) -> None:
+    """Rewrite a text rcg as a JSON game log with the server's keys (to time the JSON reader)."""
+    from team.replay.rcg import COUNT_NAMES, read_rcg, slot_player
+
+    game = read_rcg(rcg)
+    with out.open("w") as fh:
+        fh.write("[\n" + json.dumps({"version": "19.0.0"}))
+        for key, val in (("server_param", game.server_param), ("player_param", game.player_param)):
+            fh.write(",\n" + json.dumps({key: val}))
+        for t in game.player_types.values():
+            fh.write(",\n" + json.dumps({"player_type": t}))
+        mode = None
+        for f in game:
+            tm = {"time": f.time, **({"stime": f.stime} if f.stime else {})}
+            if f.playmode != mode:
+                fh.write(",\n" + json.dumps({"playmode": {**tm, "mode": f.playmode}}))
+                mode = f.playmode
+            players = []
+            for i in range(22):
+                side, unum = slot_player(i)
+                v = f.floats[i].tolist()
+                c = f.ints[i].tolist()
+                p = {"side": side, "unum": unum, "type": c[0], "state": c[1], "x": v[0], "y": v[1],
+                     "vx": v[2], "vy": v[3], "body": v[4], "neck": v[5], "vq": "h" if c[2] else "l",
+                     "vw": v[8], "stamina": v[11], "effort": v[12], "recovery": v[13], "capacity": v[14]}
+                p.update(zip(COUNT_NAMES, c[5:], strict=True))
+                players.append(p)
+            b = f.ball
+            ball = {"x": b[0], "y": b[1], "vx": b[2], "vy": b[3]}
+            show = {"show": {**tm, "ball": ball, "players": players}}
+            fh.write(",\n" + json.dumps(show, separators=(",", ":")))
+        fh.write("\n]\n")
 
 
 def main() -> int:
@@ -61,6 +97,14 @@ def main() -> int:
           f"{1e6 * read_t / max(n, 1):.0f} us/show")
     print(f"  match_stats            {stats_t:7.3f} s   {stats_t / base_t:6.1f} x baseline   "
           f"(target <= 2 s for a 3000-cycle half)")
+    with tempfile.TemporaryDirectory() as tmp:
+        jpath = Path(tmp) / "log.json"
+        to_json_log(rcg, jpath)
+        jbase, _ = min((shell_baseline(jpath) for _ in range(args.repeat)), key=lambda x: x[0])
+        json_t, jn = timed(lambda: sum(1 for _ in read_rcg(jpath)), args.repeat)
+        print(f"same log as JSON ({jpath.stat().st_size / 1e6:.1f} MB):")
+        print(f"  cat | wc -l            {jbase:7.3f} s   (baseline)")
+        print(f"  read_rcg (all frames)  {json_t:7.3f} s   {json_t / read_t:6.2f} x the text log, {jn} shows")
     if rcl is not None and rcl.is_file():
         rbase, rlines = min((shell_baseline(rcl) for _ in range(args.repeat)), key=lambda x: x[0])
         rcl_t, m = timed(lambda: sum(1 for _ in read_rcl(rcl)), args.repeat)
