@@ -12,6 +12,7 @@ from __future__ import annotations
 import argparse
 import contextlib
 import os
+import re
 import selectors
 import signal
 import subprocess
@@ -36,16 +37,19 @@ class _Child:
     proc: subprocess.Popen
     buf: bytes = b""
     lines: list[str] = field(default_factory=list)
+    err_buf: bytes = b""
+    err_lines: list[str] = field(default_factory=list)  # stderr lines not yet shown
     stderr_path: Path | None = None
 
     def stderr_tail(self) -> str:
-        if self.stderr_path is None:
-            return ""
-        try:
-            text = self.stderr_path.read_text(encoding="utf-8", errors="replace")
-        except OSError:
-            return ""
-        kept = [ln.strip() for ln in text.splitlines() if ln.strip()]
+        """The child's last stderr line (from its .err file or the captured pipe)."""
+        lines = self.err_lines
+        if self.stderr_path is not None:
+            try:
+                lines = self.stderr_path.read_text(encoding="utf-8", errors="replace").splitlines()
+            except OSError:
+                lines = []
+        kept = [ln.strip() for ln in lines if ln.strip()]
         return kept[-1] if kept else ""
 
 
@@ -72,10 +76,13 @@ def player_command(args: argparse.Namespace, unum: int) -> list[str]:
     return cmd
 
 
-def _read_lines(sel: selectors.DefaultSelector, timeout: float) -> None:
-    """Collect complete stdout lines of children into their ``lines`` lists (waits up to ``timeout``)."""
+def _read_lines(sel: selectors.DefaultSelector, timeout: float, forward: bool = False) -> None:
+    """Collect complete stdout/stderr lines of children (waits up to ``timeout``).
+
+    stderr lines are kept for error messages; with ``forward`` they are also copied to our stderr.
+    """
     for key, _ in sel.select(timeout):
-        child: _Child = key.data
+        child, stream = key.data
         try:
             chunk = os.read(key.fd, 4096)
         except OSError:
@@ -83,10 +90,19 @@ def _read_lines(sel: selectors.DefaultSelector, timeout: float) -> None:
         if not chunk:
             sel.unregister(key.fileobj)
             continue
-        child.buf += chunk
-        while b"\n" in child.buf:
-            line, child.buf = child.buf.split(b"\n", 1)
-            child.lines.append(line.decode("utf-8", "replace").strip())
+        if stream == "out":
+            child.buf += chunk
+            while b"\n" in child.buf:
+                line, child.buf = child.buf.split(b"\n", 1)
+                child.lines.append(line.decode("utf-8", "replace").strip())
+        else:
+            child.err_buf += chunk
+            while b"\n" in child.err_buf:
+                line, child.err_buf = child.err_buf.split(b"\n", 1)
+                text = line.decode("utf-8", "replace").rstrip()
+                child.err_lines = [*child.err_lines[-20:], text]
+                if forward:
+                    print(text, file=sys.stderr, flush=True)
 
 
 def _wait_line(child: _Child, prefix: str, sel: selectors.DefaultSelector, timeout: float) -> str:
@@ -101,7 +117,8 @@ def _wait_line(child: _Child, prefix: str, sel: selectors.DefaultSelector, timeo
             _read_lines(sel, 0.05)  # flush what it printed before dying
             if any(ln.startswith(prefix) for ln in child.lines):
                 continue
-            reason = child.stderr_tail() or f"exit status {child.proc.returncode}"
+            reason = re.sub(r"^player( \S+)?: ", "", child.stderr_tail())
+            reason = reason or f"exit status {child.proc.returncode}"
             raise LaunchError(f"player {child.unum_hint}: {reason}")
         left = deadline - time.monotonic()
         if left <= 0:
@@ -144,15 +161,16 @@ def run_team(args: argparse.Namespace) -> int:
             err = open(stderr_path, "wb") if stderr_path else subprocess.PIPE  # noqa: SIM115
             try:
                 proc = subprocess.Popen(
-                    player_command(args, unum), stdin=subprocess.PIPE, stdout=subprocess.PIPE,
-                    stderr=err if stderr_path else None,
+                    player_command(args, unum), stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=err,
                 )  # fmt: skip
             finally:
                 if stderr_path:
                     err.close()  # type: ignore[union-attr]
             child = _Child(unum, proc, stderr_path=stderr_path)
             children.append(child)
-            sel.register(proc.stdout, selectors.EVENT_READ, child)  # type: ignore[arg-type]
+            sel.register(proc.stdout, selectors.EVENT_READ, (child, "out"))  # type: ignore[arg-type]
+            if proc.stderr is not None:
+                sel.register(proc.stderr, selectors.EVENT_READ, (child, "err"))
         for child in children:
             _wait_line(child, "ready", sel, args.start_timeout)
         side = "?"
@@ -168,9 +186,12 @@ def run_team(args: argparse.Namespace) -> int:
             flush=True,
         )
         # supervise: the players leave by themselves when the server goes away
+        for c in children:  # what the players said while connecting (warnings) is shown now
+            for line in c.err_lines:
+                print(line, file=sys.stderr)
         while any(c.proc.poll() is None for c in children):
-            _read_lines(sel, 0.5)
-            time.sleep(0.2)
+            _read_lines(sel, 0.5, forward=True)
+        _read_lines(sel, 0.05, forward=True)
         failed = [c for c in children if c.proc.returncode not in (0, None)]
         if failed:
             print(f"{args.team}: {len(failed)} players failed, e.g. player {failed[0].unum_hint}: "

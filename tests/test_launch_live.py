@@ -20,10 +20,11 @@ from team.server import LocalServer, free_udp_port_block, server_args
 pytestmark = pytest.mark.live
 
 
-def launch(port: int, team: str, tmp: Path, fdir: Path, *extra: str) -> subprocess.Popen:
+def launch(port: int, team: str, tmp: Path, fdir: Path, log_dir: bool = True) -> subprocess.Popen:
+    logs = ["--log-dir", str(tmp / f"logs-{team}")] if log_dir else []
     return subprocess.Popen(
         [sys.executable, "-m", "team", "start", "--host", "127.0.0.1", "--port", str(port), "--team", team,
-         "--synch", "--formation-dir", str(fdir), "--log-dir", str(tmp / f"logs-{team}"), *extra],
+         "--synch", "--formation-dir", str(fdir), *logs],
         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
     )  # fmt: skip
 
@@ -77,14 +78,16 @@ def test_eleven_connect_in_order_errors_are_one_line_and_stop_is_clean(
     assert re.search(r"Recv DelaunayFC_1: \(init DelaunayFC \(version 19\) \(goalie\)\)", rcl)
 
 
-def test_no_server_is_reported_in_one_line(tmp_path: Path) -> None:
+@pytest.mark.parametrize("log_dir", [True, False])
+def test_no_server_is_reported_in_one_line(tmp_path: Path, log_dir: bool) -> None:
     fdir = formation_dir(tmp_path)
     port = free_udp_port_block(3)
-    team = launch(port, "Nobody", tmp_path, fdir)
+    # without --log-dir the players' stderr reaches the launcher through pipes instead of .err files
+    team = launch(port, "Nobody", tmp_path, fdir, log_dir=log_dir)
     _, err = team.communicate(timeout=120)
     assert team.returncode == 2
     assert err.strip().count("\n") == 0 and f"no rcssserver answering at 127.0.0.1:{port}" in err, err
-    assert processes_mentioning(str(tmp_path / "logs-Nobody")) == []
+    assert processes_mentioning(f"--port {port} ") == []
 
 
 def legal_kick_off_target(x: float, y: float, kicking: bool) -> tuple[float, float]:
