@@ -1,0 +1,70 @@
+"""Time decide_with_ball on random full-team situations (10 teammates, 11 opponents) in pure Python.
+
+Prints the mean/median/max time per call, the candidate count, and the ratio to a baseline that only builds
+the snapshot's Evaluator (the fixed per-call cost), all measured in the same run. Times are process CPU time
+(time.process_time), best of --repeat runs per situation, so other processes on a shared machine do not
+inflate them.
+"""
+
+from __future__ import annotations
+
+import argparse
+import random
+import statistics
+import sys
+import time
+
+from team.tactics import Snapshot, decide_with_ball
+from team.tactics.candidates import generate
+from team.tactics.evaluate import Evaluator
+
+
+def random_snapshot(rng: random.Random) -> Snapshot:
+    """Ball holder somewhere on the pitch, ball at his feet, players scattered around the ball."""
+    x, y = rng.uniform(-45, 45), rng.uniform(-30, 30)
+    mates = [(u, max(-50.0, min(50.0, x + rng.gauss(0, 20))), max(-32.0, min(32.0, y + rng.gauss(0, 15))),
+              rng.uniform(0.5, 1.0)) for u in range(2, 12)]
+    opps = [(u, max(-50.0, min(50.0, x + rng.gauss(5, 15))), max(-32.0, min(32.0, y + rng.gauss(0, 12))),
+             rng.uniform(0.5, 1.0)) for u in range(1, 12)]
+    return Snapshot(x=x, y=y, ball_x=x + 0.5, ball_y=y, body=rng.uniform(-180, 180), unum=1,
+                    teammates=mates, opponents=opps)
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__)
+    ap.add_argument("--n", type=int, default=300, help="number of random situations (default 300)")
+    ap.add_argument("--seed", type=int, default=1)
+    ap.add_argument("--repeat", type=int, default=3, help="timed runs per situation, best kept (default 3)")
+    args = ap.parse_args(argv)
+    if args.n < 1 or args.repeat < 1:
+        print("bench_tactics: --n and --repeat must be >= 1", file=sys.stderr)
+        return 2
+    rng = random.Random(args.seed)
+    snaps = [random_snapshot(rng) for _ in range(args.n)]
+    for s in snaps[:20]:  # warm up
+        decide_with_ball(s)
+    times, base, counts = [], [], []
+    clock = time.process_time
+    for s in snaps:
+        tb = td = float("inf")
+        for _ in range(args.repeat):
+            t0 = clock()
+            Evaluator(s)
+            t1 = clock()
+            decide_with_ball(s)
+            t2 = clock()
+            tb, td = min(tb, t1 - t0), min(td, t2 - t1)
+        base.append(tb)
+        times.append(td)
+        counts.append(len(generate(s)) + 1)
+    mean = statistics.fmean(times)
+    print(f"decide_with_ball: mean {mean * 1e3:.3f} ms, median {statistics.median(times) * 1e3:.3f} ms, "
+          f"max {max(times) * 1e3:.3f} ms over {args.n} situations (10 mates, 11 opponents)")
+    print(f"candidates per call: mean {statistics.fmean(counts):.1f}, max {max(counts)}")
+    print(f"baseline (Evaluator setup only): mean {statistics.fmean(base) * 1e3:.3f} ms; "
+          f"decide/baseline = {mean / statistics.fmean(base):.1f}x")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,194 @@
+"""Who reaches a kicked ball first: reach-time model, ball-path helpers and success probabilities.
+
+A ball kicked from b with first speed v0 along unit u has travelled s(t) = v0 (1 - d^t) / (1 - d) after t
+cycles (doc §5.1/5.3, d = ball decay). A player reaches it at cycle t when his distance to b + s(t) u is at
+most radius + speed * (t - delay) (straight-line run at top speed after `delay` cycles). A pluggable
+InterceptFn (the ball-skills intercept_cycle) can replace that model; a geometric lower bound prunes players
+that cannot reach the path at all, so only a few players per candidate are simulated.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Sequence
+from typing import NamedTuple
+
+from team.body import BodyParams, top_speed
+from team.tactics.snapshot import PlayerInfo, Snapshot
+
+HALF_L = 52.5
+HALF_W = 34.0
+OPP_TACKLE_BONUS = 0.2  # opponents also win the ball by tackling a little beyond their kickable area
+GOALIE_CATCH_RADIUS = 1.2  # catchable_area_l (stretch 1) of a goalie inside his penalty area
+MATE_DELAY = 1.0  # a receiver reacts one cycle after the kick
+OPP_DELAY = 0.5  # opponents: half a cycle of reaction/acceleration lag (pessimistic against real players)
+GOALIE_DELAY = 1.5  # a goalie in his area must also turn/accelerate sideways before he can move across
+UNCERTAIN_RADIUS = 2.0  # extra reach radius of an opponent with conf 0
+NEVER = 10_000
+
+# (player, ball_x, ball_y, ball_vx, ball_vy, horizon) -> first cycle (1..horizon) the player can reach the
+# ball, or None / a value > horizon when he cannot within the horizon.
+InterceptFn = Callable[[PlayerInfo, float, float, float, float, int], "int | None"]
+
+
+class Reacher(NamedTuple):
+    """A player prepared for fast reach checks: start point, top speed, reach radius and start delay."""
+
+    unum: int
+    x: float
+    y: float
+    speed: float
+    radius: float
+    delay: float
+    info: PlayerInfo | None
+
+
+def travel(v0: float, t: float, decay: float = 0.94) -> float:
+    """Distance a ball with first speed v0 covers in t cycles."""
+    return v0 * (1.0 - decay**t) / (1.0 - decay)
+
+
+def cycles_to_travel(dist: float, v0: float, decay: float = 0.94) -> float:
+    """Cycles (fractional) the ball needs to cover dist; inf when it stops short."""
+    if dist <= 0.0:
+        return 0.0
+    q = 1.0 - dist * (1.0 - decay) / v0 if v0 > 0.0 else -1.0
+    if q <= 0.0:
+        return math.inf
+    return math.log(q) / math.log(decay)
+
+
+def speed_for_arrival(dist: float, cycles: float, decay: float = 0.94) -> float:
+    """First speed that makes the ball cover dist in exactly `cycles` cycles."""
+    return dist * (1.0 - decay) / (1.0 - decay ** max(cycles, 1.0))
+
+
+def exit_distance(bx: float, by: float, ux: float, uy: float) -> float:
+    """Distance along unit direction u from (bx, by) to the pitch boundary (0 when already outside)."""
+    best = math.inf
+    if ux > 1e-9:
+        best = (HALF_L - bx) / ux
+    elif ux < -1e-9:
+        best = (-HALF_L - bx) / ux
+    if uy > 1e-9:
+        best = min(best, (HALF_W - by) / uy)
+    elif uy < -1e-9:
+        best = min(best, (-HALF_W - by) / uy)
+    return max(best, 0.0)
+
+
+def success_from_margin(margin: float) -> float:
+    """P(we keep the ball) from the cycles our receiver beats the first opponent by (logistic, 0.5 at 1)."""
+    z = (margin - 1.0) / 0.8
+    if z > 30.0:
+        return 1.0
+    if z < -30.0:
+        return 0.0
+    return 1.0 / (1.0 + math.exp(-z))
+
+
+def _in_their_area(x: float, y: float) -> bool:
+    return x > HALF_L - 16.5 and -20.16 < y < 20.16
+
+
+def make_reacher(p: PlayerInfo, params: BodyParams, opponent: bool) -> Reacher:
+    """Reacher of another player. Opponents are modelled pessimistically (short delay, tackle bonus,
+    uncertainty widens the radius; a goalie in his area catches wider but starts later); teammates react one
+    cycle late."""
+    speed = top_speed(params)
+    if opponent:
+        r = params.kickable_area + OPP_TACKLE_BONUS
+        delay = OPP_DELAY
+        if p.goalie and _in_their_area(p.x, p.y):
+            r = max(r, GOALIE_CATCH_RADIUS + OPP_TACKLE_BONUS)
+            delay = GOALIE_DELAY
+        r += (1.0 - min(max(p.conf, 0.0), 1.0)) * UNCERTAIN_RADIUS
+    else:
+        r = params.kickable_area
+        delay = MATE_DELAY
+    return Reacher(p.unum, p.x + p.vx, p.y + p.vy, speed, r, delay, p)
+
+
+def self_reacher(snap: Snapshot, direction: float) -> Reacher:
+    """Ourselves chasing a ball we kick now towards `direction`: the kick takes this cycle, and a turn costs
+    one more when the body points more than 30 degrees off."""
+    p = snap.me_params
+    off = abs((direction - snap.body + 180.0) % 360.0 - 180.0)
+    delay = 1.0 + (1.0 if off > 30.0 else 0.0)
+    me = PlayerInfo(snap.unum, snap.x, snap.y, 1.0, snap.vx, snap.vy, snap.body, snap.goalie, snap.ptype)
+    return Reacher(snap.unum, snap.x + snap.vx, snap.y + snap.vy, top_speed(p), p.kickable_area, delay, me)
+
+
+class Evaluator:
+    """Reach checks for one snapshot: opponent and teammate reachers prepared once; optional InterceptFn."""
+
+    __slots__ = ("decay", "intercept", "mates", "opps")
+
+    def __init__(self, snap: Snapshot, intercept: InterceptFn | None = None) -> None:
+        self.decay = snap.me_params.ball_decay
+        self.intercept = intercept
+        self.opps = [make_reacher(o, snap.params_of(o.ptype), True) for o in snap.opponents]
+        self.mates = [make_reacher(t, snap.params_of(t.ptype), False) for t in snap.teammates]
+
+    def first_reach(self, r: Reacher, bx: float, by: float, ux: float, uy: float, v0: float,
+                    horizon: int) -> int:
+        """First cycle in 1..horizon at which reacher r can be at the ball (NEVER when he cannot)."""
+        return self.first_of((r,), bx, by, ux, uy, v0, horizon)[0]
+
+    def first_of(self, rs: Sequence[Reacher], bx: float, by: float, ux: float, uy: float, v0: float,
+                 horizon: int) -> tuple[int, int]:
+        """(cycle, unum) of the first of `rs` to reach the ball path within 1..horizon; (NEVER, 0) if none.
+
+        A player is simulated only when his distance to the path is within his reach at the horizon.
+        """
+        d = self.decay
+        k = 1.0 / (1.0 - d)
+        length = v0 * (1.0 - d**horizon) * k
+        best, who = NEVER, 0
+        hz = horizon
+        intercept = self.intercept
+        for r in rs:
+            dx = r.x - bx
+            dy = r.y - by
+            a = dx * ux + dy * uy
+            h = dy * ux - dx * uy
+            if h < 0.0:
+                h = -h
+            sp = r.speed
+            rad = r.radius
+            reach = sp * (hz - r.delay) + rad
+            if h > reach or a < -reach or a > length + reach:
+                continue
+            if intercept is not None and r.info is not None:
+                t = intercept(r.info, bx, by, v0 * ux, v0 * uy, hz)
+                t = NEVER if t is None or t > hz else max(int(t), 1)
+            else:
+                t0 = r.delay + (h - rad) / sp
+                t = int(t0) + 1 if t0 > 1.0 else 1
+                if t > hz:
+                    continue
+                vt = v0 * d ** (t - 1)
+                s = (v0 - vt) * k
+                h2 = h * h
+                found = NEVER
+                while t <= hz:
+                    s += vt
+                    vt *= d
+                    rr = sp * (t - r.delay) + rad
+                    e = s - a
+                    if e * e + h2 <= rr * rr:
+                        found = t
+                        break
+                    t += 1
+                t = found
+            if t < best:
+                best, who = t, r.unum
+                hz = t - 1
+                if hz < 1:
+                    break
+        return best, who
+
+    def ball_at(self, bx: float, by: float, ux: float, uy: float, v0: float, t: float) -> tuple[float, float]:
+        """Ball position t cycles after the kick."""
+        s = travel(v0, t, self.decay)
+        return (bx + ux * s, by + uy * s)

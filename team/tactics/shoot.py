@@ -1,0 +1,61 @@
+"""Shots: the chance a kick towards a point of the goal mouth goes in, and the best such point.
+
+The ball must cross the goal line (x = 52.5) between the posts (y = +-7.01) before any opponent (the goalie
+with his catch radius included) can reach it; kick and motion noise spread the crossing point with a standard
+deviation growing with distance.
+"""
+
+from __future__ import annotations
+
+import math
+
+from team.tactics.candidates import BALL_SPEED_MAX, GOAL_POST_Y, SHOT_POINTS, kick_accel, max_speed_along
+from team.tactics.evaluate import HALF_L, NEVER, Evaluator, InterceptFn, cycles_to_travel, success_from_margin
+from team.tactics.snapshot import Snapshot
+
+POST_MARGIN = 0.15  # the ball (r = 0.085) must pass inside the post
+SPREAD_BASE, SPREAD_PER_M = 0.1, 0.03  # sd (m) of the crossing point: base + per metre of flight
+
+
+def on_target_probability(gy: float, dist: float) -> float:
+    """P(the ball crosses between the posts) when aimed at y = gy from dist metres (normal spread)."""
+    sd = SPREAD_BASE + SPREAD_PER_M * dist
+    hi = (GOAL_POST_Y - POST_MARGIN - gy) / (sd * math.sqrt(2.0))
+    lo = (-GOAL_POST_Y + POST_MARGIN - gy) / (sd * math.sqrt(2.0))
+    return max(0.0, 0.5 * (math.erf(hi) - math.erf(lo)))
+
+
+def shot_success(ev: Evaluator, bx: float, by: float, gy: float, v0: float) -> tuple[float, int, int]:
+    """(P(goal), cycles to the line, first blocking opponent unum or 0) for a kick at first speed v0 from
+    (bx, by) aimed at (52.5, gy)."""
+    dx, dy = HALF_L - bx, gy - by
+    dist = math.hypot(dx, dy)
+    if dx <= 0.0 or v0 <= 0.0:
+        return 0.0, NEVER, 0
+    t_line = cycles_to_travel(dist, v0, ev.decay)
+    if math.isinf(t_line):
+        return 0.0, NEVER, 0
+    horizon = max(1, math.ceil(t_line))
+    ux, uy = dx / dist, dy / dist
+    t_opp, who = ev.first_of(ev.opps, bx, by, ux, uy, v0, horizon)
+    p_free = 1.0 if t_opp >= NEVER else success_from_margin(t_opp - t_line + 1.0)
+    return p_free * on_target_probability(gy, dist), horizon, (0 if t_opp >= NEVER else who)
+
+
+def best_shot(snap: Snapshot, intercept: InterceptFn | None = None,
+              points: tuple[float, ...] = SHOT_POINTS) -> tuple[float, float, float] | None:
+    """(goal y, P(goal), first speed) of the best point across the goal mouth, None when no point is
+    reachable with one kick."""
+    ev = Evaluator(snap, intercept)
+    accel = kick_accel(snap)
+    best = None
+    for gy in points:
+        dx, dy = HALF_L - snap.ball_x, gy - snap.ball_y
+        d = math.hypot(dx, dy)
+        if d < 1e-6:
+            continue
+        v0 = min(BALL_SPEED_MAX, max_speed_along(dx / d, dy / d, accel, snap.ball_vx, snap.ball_vy))
+        p, _, _ = shot_success(ev, snap.ball_x, snap.ball_y, gy, v0)
+        if best is None or p > best[1]:
+            best = (gy, p, v0)
+    return best
