@@ -26,6 +26,7 @@ KINDS = (
     "duplicate",
     "loo_outlier",
     "fold",
+    "fold_area",
     "degenerate",
     "close_players",
     "off_pitch",
@@ -245,7 +246,25 @@ def find_folds(
                     )
                 )
     # Worst folds first (most negative area ratio); degenerate ones keep triangle order.
-    return sorted(out, key=lambda f: f.value if f.kind == "fold" and f.value is not None else 0.0)
+    out.sort(key=lambda f: f.value if f.kind == "fold" and f.value is not None else 0.0)
+    ratio_all = player_area / np.where(ball_area == 0, np.inf, ball_area)[:, None]
+    area = np.abs(ball_area) / 2
+    total = float(area.sum())
+    folded = ratio_all < -fold_tolerance
+    for j in np.nonzero(folded.any(axis=0))[0]:
+        share = float(area[folded[:, j]].sum() / total) if total else 0.0
+        n = int(folded[:, j].sum())
+        out.append(
+            Finding(
+                "info",
+                "fold_area",
+                f"player {j + 1}'s map folds on {n} triangles, {100 * share:.1f}% of the sampled area",
+                samples=tuple(sorted({int(i) for i in triangles[folded[:, j]].ravel()})),
+                players=(int(j) + 1,),
+                value=share,
+            )
+        )
+    return out
 
 
 def loo_errors(balls: np.ndarray, players: np.ndarray) -> list[tuple[int, np.ndarray]]:
@@ -268,14 +287,14 @@ def loo_errors(balls: np.ndarray, players: np.ndarray) -> list[tuple[int, np.nda
             tri = Delaunay(balls[rest])
         except QhullError:
             continue
-        # Hull test first: scipy's find_simplex is slow for points outside the hull.
-        t = int(tri.find_simplex(balls[i], tol=1e-12)) if _inside(tri, balls[i]) else -1
-        if t < 0:
+        if not _inside(tri, balls[i]):
             continue
-        affine = tri.transform[t]
-        lam = affine[:2] @ (balls[i] - affine[2])
-        weights = np.array([lam[0], lam[1], 1.0 - lam[0] - lam[1]])
-        predicted = np.tensordot(weights, players[rest[tri.simplices[t]]], axes=1)
+        # Barycentric weights of the ball in every triangle; the containing one has all >= 0.
+        affine = tri.transform  # (M, 3, 2): rows 0-1 the inverse, row 2 the offset vertex
+        lam = np.einsum("mij,mj->mi", affine[:, :2], balls[i] - affine[:, 2])
+        weights = np.concatenate([lam, 1.0 - lam.sum(axis=1, keepdims=True)], axis=1)
+        t = int(np.argmax(weights.min(axis=1)))
+        predicted = np.tensordot(weights[t], players[rest[tri.simplices[t]]], axes=1)
         out.append((i, np.hypot(*(predicted - players[i]).T)))
     return out
 
