@@ -1,0 +1,298 @@
+"""intercept against a brute-force search over a noise-free re-implementation of the server step (doc §5.1).
+
+The simulator below (`Phys`, `player_step`, `ball_step`, `kick_accel`) is written from the protocol doc, not
+from team.body / team.skills; test_kick and test_dribble import it.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import pytest
+from hypothesis import assume, given, settings
+from hypothesis import strategies as st
+
+from team.params import PlayerType
+from team.skills.intercept import (
+    NEVER,
+    ball_at,
+    fastest,
+    intercept,
+    intercept_cycle,
+    move_model,
+)
+
+
+# ---- oracle: noise-free server physics ---------------------------------------------------------------------
+@dataclass(frozen=True)
+class Phys:
+    """One player type plus the server constants the step needs (v19 defaults)."""
+
+    dpr: float = 0.006
+    effort: float = 1.0
+    decay: float = 0.4
+    speed_max: float = 1.05
+    inertia: float = 5.0
+    size: float = 0.3
+    kick_margin: float = 0.7
+    kpr: float = 0.027
+    ball_size: float = 0.085
+    ball_decay: float = 0.94
+    accel_max: float = 1.0
+    ball_accel_max: float = 2.7
+    ball_speed_max: float = 3.0
+    side_rate: float = 0.4
+    back_rate: float = 0.7
+
+    @property
+    def kickable(self) -> float:
+        return self.size + self.ball_size + self.kick_margin
+
+    def ptype(self) -> PlayerType:
+        """The same type as the team's PlayerType object."""
+        return PlayerType(player_decay=self.decay, dash_power_rate=self.dpr, inertia_moment=self.inertia,
+                          kickable_margin=self.kick_margin, effort_max=self.effort, player_size=self.size,
+                          player_speed_max=self.speed_max, kick_power_rate=self.kpr, ball_size=self.ball_size)
+
+
+def _norm(a: float) -> float:
+    return (a + 180.0) % 360.0 - 180.0
+
+
+def sim_dir_rate(d: float, ph: Phys) -> float:
+    a = abs(d)
+    if a <= 90.0:
+        return ph.side_rate + (1.0 - ph.side_rate) * (1.0 - a / 90.0)
+    return ph.back_rate - (ph.back_rate - ph.side_rate) * (1.0 - (a - 90.0) / 90.0)
+
+
+def player_step(s: tuple, cmd: tuple | None, ph: Phys) -> tuple:
+    """State (x, y, vx, vy, body) after one step with cmd ("turn", M) | ("dash", P, D) | None."""
+    x, y, vx, vy, body = s
+    ax = ay = 0.0
+    if cmd is not None and cmd[0] == "turn":
+        body = _norm(body + max(-180.0, min(180.0, cmd[1])) / (1.0 + ph.inertia * math.hypot(vx, vy)))
+    elif cmd is not None and cmd[0] == "dash":
+        p = max(0.0, min(100.0, cmd[1]))
+        d = round(max(-180.0, min(180.0, cmd[2])))
+        acc = min(ph.accel_max, ph.effort * p * ph.dpr * sim_dir_rate(d, ph))
+        ax, ay = acc * math.cos(math.radians(body + d)), acc * math.sin(math.radians(body + d))
+    vx, vy = vx + ax, vy + ay
+    sp = math.hypot(vx, vy)
+    if sp > ph.speed_max:
+        vx, vy = vx * ph.speed_max / sp, vy * ph.speed_max / sp
+    return (x + vx, y + vy, vx * ph.decay, vy * ph.decay, body)
+
+
+def ball_step(b: tuple, ph: Phys, accel: tuple[float, float] = (0.0, 0.0)) -> tuple:
+    """Ball (x, y, vx, vy) after one step with an optional kick accel."""
+    x, y, vx, vy = b
+    ax, ay = accel
+    a = math.hypot(ax, ay)
+    if a > ph.ball_accel_max:
+        ax, ay = ax * ph.ball_accel_max / a, ay * ph.ball_accel_max / a
+    vx, vy = vx + ax, vy + ay
+    sp = math.hypot(vx, vy)
+    if sp > ph.ball_speed_max:
+        vx, vy = vx * ph.ball_speed_max / sp, vy * ph.ball_speed_max / sp
+    return (x + vx, y + vy, vx * ph.ball_decay, vy * ph.ball_decay)
+
+
+def kick_accel(player: tuple, ball: tuple, power: float, direction: float, ph: Phys) -> tuple[float, float]:
+    """Kick accel of `(kick power direction)` (doc §5.3); (0, 0) when the ball is not kickable."""
+    x, y, _, _, body = player
+    dx, dy = ball[0] - x, ball[1] - y
+    dist = math.hypot(dx, dy)
+    if dist > ph.kickable:
+        return (0.0, 0.0)
+    dir_diff = abs(_norm(math.degrees(math.atan2(dy, dx)) - body))
+    gap = dist - ph.size - ph.ball_size
+    p = max(-100.0, min(100.0, power))
+    ep = p * ph.kpr * (1.0 - 0.25 * dir_diff / 180.0 - 0.25 * gap / ph.kick_margin)
+    t = math.radians(body + max(-180.0, min(180.0, direction)))
+    return (ep * math.cos(t), ep * math.sin(t))
+
+
+def reached(s: tuple, b: tuple, radius: float) -> bool:
+    return math.hypot(b[0] - s[0], b[1] - s[1]) <= radius
+
+
+def _dash_run(states: list, k: int, power: float, d: int, ph: Phys) -> list:
+    traj = list(states)
+    for _ in range(k):
+        traj.append(player_step(traj[-1], ("dash", power, d), ph))
+    return traj
+
+
+def brute_intercept(ball: tuple, player: tuple, ph: Phys, radius: float, horizon: int) -> int:
+    """Earliest cycle <= horizon over the strategies "t turns toward a direction, then dash straight" (forward
+    or backwards, integer dash angles, full or scaled power aimed at the ball's position at each cycle N)."""
+    balls = [ball]
+    coast = [player]
+    for _ in range(horizon):
+        balls.append(ball_step(balls[-1], ph))
+        coast.append(player_step(coast[-1], None, ph))
+    best = next((m for m in range(horizon + 1) if reached(coast[m], balls[m], radius)), NEVER)
+    for target in range(1, horizon + 1):
+        tx, ty = balls[target][0], balls[target][1]
+        ix, iy = coast[target][0], coast[target][1]
+        phi = math.degrees(math.atan2(ty - iy, tx - ix))
+        need = math.hypot(tx - ix, ty - iy)
+        for back in (False, True):
+            face = phi + 180.0 if back else phi
+            for turns in range(1 if back else 0, min(3, target) + 1):
+                s = player
+                states = [s]
+                for _ in range(turns):
+                    sp = math.hypot(s[2], s[3])
+                    s = player_step(s, ("turn", _norm(face - s[4]) * (1.0 + ph.inertia * sp)), ph)
+                    states.append(s)
+                rel = _norm(phi - s[4])
+                for d in {math.floor(rel), math.ceil(rel)}:
+                    full = _dash_run(states, target - turns, 100.0, d, ph)
+                    runs = [full]
+                    e = (math.cos(math.radians(s[4] + d)), math.sin(math.radians(s[4] + d)))
+                    along = (full[-1][0] - ix) * e[0] + (full[-1][1] - iy) * e[1]
+                    if along > need:  # scale the power to stop on the target point (linear model)
+                        runs.append(_dash_run(states, target - turns, 100.0 * need / along, d, ph))
+                    for traj in runs:
+                        for m in range(1, min(best, target + 1)):
+                            if reached(traj[m], balls[m], radius):
+                                best = m
+                                break
+    return best
+
+
+# ---- strategies --------------------------------------------------------------------------------------------
+@st.composite
+def hetero(draw) -> Phys:
+    """A player type from the v19 ranges (doc §5.6) whose real top speed <= speed max, like the server's."""
+    dd = draw(st.floats(-0.1, 0.1))
+    dpr = draw(st.floats(0.0048, 0.0068))
+    kick_d = draw(st.floats(-0.1, 0.1))
+    extra = draw(st.floats(0.0, 50.0))
+    eff = 1.0 - 0.004 * extra
+    decay = 0.4 + dd
+    assume(100.0 * dpr * eff / (1.0 - decay) <= 1.05)
+    return Phys(dpr=dpr, effort=eff, decay=decay, inertia=5.0 + 25.0 * dd, kick_margin=0.7 + kick_d)
+
+
+coord = st.floats(-15.0, 15.0)
+angle = st.floats(-180.0, 180.0)
+
+
+@st.composite
+def situation(draw):
+    ph = draw(st.one_of(st.just(Phys()), hetero()))
+    bx, by = draw(coord), draw(coord)
+    bs, bd = draw(st.floats(0.0, 2.8)), draw(angle)
+    px, py = draw(coord), draw(coord)
+    ps, pd = draw(st.floats(0.0, ph.speed_max * ph.decay)), draw(angle)
+    body = draw(angle)
+    ball = (bx, by, bs * math.cos(math.radians(bd)), bs * math.sin(math.radians(bd)))
+    player = (px, py, ps * math.cos(math.radians(pd)), ps * math.sin(math.radians(pd)), body)
+    return ph, ball, player
+
+
+def model_cycle(ph: Phys, ball: tuple, player: tuple, margin: float = 0.0) -> int:
+    return intercept_cycle(ball[:2], ball[2:], player[:2], player[2:4], player[4], ph.ptype(), margin=margin)
+
+
+# ---- tests -------------------------------------------------------------------------------------------------
+@settings(max_examples=120, deadline=None)
+@given(situation())
+def test_cycle_is_achievable_and_near_the_brute_force_optimum(case):
+    ph, ball, player = case
+    n = model_cycle(ph, ball, player)
+    assert n < NEVER
+    assume(n <= 40)  # keeps the brute force affordable
+    opt = brute_intercept(ball, player, ph, ph.kickable, horizon=n + 3)
+    assert opt <= n, f"model claims {n}, no strategy reaches the ball before {opt}"
+    assert n <= opt + 2, f"model {n} vs optimum {opt}"
+
+
+@settings(max_examples=40, deadline=None)
+@given(situation(), st.floats(-0.3, 0.3))
+def test_margin_is_a_radius_change(case, margin):
+    ph, ball, player = case
+    n = model_cycle(ph, ball, player, margin)
+    assume(n <= 40)
+    opt = brute_intercept(ball, player, ph, ph.kickable + margin, horizon=n + 3)
+    assert opt <= n <= opt + 2
+
+
+def test_known_cases():
+    # Facing a ball 10 m ahead at rest: full dashes move 0.6, 0.84, 0.936, ... -> 9 dashes cover 8.33 m
+    # (short of 10 - 1.085), 10 cover 9.33 m.
+    assert intercept((10.0, 0.0), (0.0, 0.0), (0.0, 0.0), (0.0, 0.0), 0.0) == (10, (10.0, 0.0))
+    # Facing away: one turn (180 deg at rest) and the same dashes.
+    assert intercept_cycle((10.0, 0.0), (0.0, 0.0), (0.0, 0.0), (0.0, 0.0), 180.0) == 11
+    assert intercept_cycle((1.0, 0.0), (0.0, 0.0), (0.0, 0.0), (0.0, 0.0), 90.0) == 0
+    # A ball rolling at a standing player: within 1.085 after 5 steps without a dash, so n <= 5.
+    n, pt = intercept((5.0, 0.0), (-1.0, 0.0), (0.0, 0.0), (0.0, 0.0), None)
+    assert abs(pt[0] - (5.0 - (1 - 0.94**n) / 0.06)) < 1e-9
+    assert 5.0 - (1 - 0.94**5) / 0.06 <= 1.085
+    assert n <= 5
+
+
+def test_unreachable_reports_never():
+    n, pt = intercept((0.0, 0.0), (2.8, 0.0), (-40.0, 0.0), (0.0, 0.0), 0.0, max_cycle=10)
+    assert n == NEVER
+    assert pt == pytest.approx(ball_at((0.0, 0.0), (2.8, 0.0), 10), abs=1e-9)
+
+
+@settings(max_examples=60, deadline=None)
+@given(situation(), st.floats(0.0001, 0.0015))
+def test_faster_player_never_later(case, extra_dpr):
+    ph, ball, player = case
+    fast = Phys(dpr=ph.dpr + extra_dpr, effort=ph.effort, decay=ph.decay, inertia=ph.inertia,
+                kick_margin=ph.kick_margin, speed_max=10.0)
+    assert model_cycle(fast, ball, player) <= model_cycle(ph, ball, player)
+
+
+@settings(max_examples=60, deadline=None)
+@given(situation(), st.floats(0.0, 2.8), st.floats(0.0, 2.8))
+def test_ball_moving_away_faster_is_never_earlier(case, s1, s2):
+    ph, ball, player = case
+    px, py = player[0], player[1]
+    ux, uy = ball[0] - px, ball[1] - py
+    d = math.hypot(ux, uy)
+    assume(d > 1e-3)
+    ux, uy = ux / d, uy / d
+    lo, hi = sorted((s1, s2))
+    still = (px, py, 0.0, 0.0, player[4])
+    n_lo = model_cycle(ph, (ball[0], ball[1], lo * ux, lo * uy), still)
+    n_hi = model_cycle(ph, (ball[0], ball[1], hi * ux, hi * uy), still)
+    assert n_lo <= n_hi
+
+
+def test_point_is_the_ball_at_that_cycle():
+    ph = Phys()
+    ball = (3.0, -4.0, 1.2, 0.7)
+    n, pt = intercept(ball[:2], ball[2:], (-6.0, 5.0), (0.1, 0.0), 45.0)
+    b = ball
+    for _ in range(n):
+        b = ball_step(b, ph)
+    assert math.hypot(pt[0] - b[0], pt[1] - b[1]) < 1e-9
+
+
+class _Track:
+    def __init__(self, x, y, vx=0.0, vy=0.0, body=None):
+        self.x, self.y, self.vx, self.vy, self.body = x, y, vx, vy, body
+
+
+def test_fastest_picks_the_minimum():
+    ball, vel = (0.0, 0.0), (1.0, 0.5)
+    tracks = [_Track(-20.0, 3.0, body=0.0), _Track(8.0, 6.0, body=180.0), _Track(15.0, -4.0, 0.2, 0.0, 90.0)]
+    who, n, pt = fastest(tracks, ball, vel)
+    each = [intercept_cycle(ball, vel, (t.x, t.y), (t.vx, t.vy), t.body) for t in tracks]
+    assert n == min(each) and who is tracks[each.index(n)]
+    assert pt == pytest.approx(ball_at(ball, vel, n), abs=1e-9)
+    assert fastest([], ball, vel)[0] is None
+
+
+def test_move_model_cache_follows_effort():
+    pt = PlayerType()
+    assert move_model(pt, 0.8).accel < move_model(pt, 1.0).accel
+    assert move_model(pt, 1.0) is move_model(pt, 1.0)
