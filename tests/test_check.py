@@ -107,6 +107,12 @@ def test_swapped_players_give_fold_and_top_loo_outlier_at_that_sample() -> None:
     assert folds, "a 20 m swap inside a ~4 m star must invert some triangle"
     assert all(k in x.samples and set(x.players) <= {7, 8} for x in folds)
     assert {p for x in folds for p in x.players} == {7, 8}
+    # Folded-area share: every grid triangle has area 12.5 * 10 / 2 of the 100 x 60 m hull.
+    share = {x.players[0]: x for x in kinds(findings, "fold_area")}
+    assert set(share) == {7, 8}
+    for unum, x in share.items():
+        n_folded = sum(1 for y in folds if y.players == (unum,))
+        assert x.value == pytest.approx(n_folded * 62.5 / 6000.0)
     # The swap also breaks mirror symmetry between k and its mirror sample.
     km = index_of(f, 12.5, 10.0)
     asym = {x.samples[0]: set(x.players) for x in kinds(findings, "asymmetry")}
