@@ -283,3 +283,22 @@ def test_player_state_enabled_and_nan_defaults(tmp_path) -> None:
     p = frames[0].player_state("r", 11)
     assert p.enabled and p.arm is None and p.focus is None
     assert math.isnan(frames[0].floats[0, FCOL["focus_dist"]])  # ULG5: no (fp ...)
+
+
+def test_stray_bytes_in_messages(tmp_path) -> None:
+    """rcssserver 19 with record_messages logs garbage after '(start)': bytes that are not UTF-8 and raw
+    control characters inside JSON strings. Both must still read."""
+    text = small_log().text(6).encode()
+    text = text.replace(b'(msg ', b'(msg 0 2 "Recv Coach: (start)X\xfc\x7f\x01")\n(msg ', 1)
+    path = tmp_path / "s.rcg"
+    path.write_bytes(text)
+    game = read_rcg(path)
+    assert len(list(game)) == 7 and game.messages[0][2].startswith("Recv Coach: (start)X")
+    js = small_log().json_text().encode()
+    msg = b'{"msg":{"time":0,"board":2,"message":"(start)X\xfc\x01"}},\n'
+    js = js.replace(b'{"version"', msg + b'{"version"', 1)  # before the headers: they must still be read
+    jpath = tmp_path / "s.json"
+    jpath.write_bytes(js)
+    game = read_rcg(jpath)
+    assert game.server_param["ball_decay"] == 0.94 and game.json_info["version"] == "19.0.0"
+    assert len(list(game)) == 7 and game.messages[0][2].startswith("(start)X")

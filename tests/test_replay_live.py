@@ -55,7 +55,8 @@ def run_empty_game(server: str, workdir: Path, version: int, compress: bool = Fa
 
 def test_live_json_against_raw_json(rcssserver: str, tmp_path: Path) -> None:
     rcg, rcl = run_empty_game(rcssserver, tmp_path, -1)
-    raw = json.loads(rcg.read_text(errors="replace"))  # the whole small file, with the standard parser
+    # the whole small file with the standard parser (raw control bytes can appear in msg strings)
+    raw = json.loads(rcg.read_text(errors="replace"), strict=False)
     shows = [r["show"] for r in raw if "show" in r]
     game = read_rcg(rcg)
     assert game.version == -1 and game.server_param["game_log_version"] == -1
@@ -152,7 +153,7 @@ def test_live_goal_pause_stime(rcssserver: str, tmp_path: Path) -> None:
     (tmp_path / "json").mkdir()
     rcg, _ = run_trainer_goal_game(rcssserver, tmp_path / "json", -1)
     # errors="replace": with record_messages the server logs stray bytes after "(start)"
-    raw = [r["show"] for r in json.loads(rcg.read_text(errors="replace")) if "show" in r]
+    raw = [r["show"] for r in json.loads(rcg.read_text(errors="replace"), strict=False) if "show" in r]
     assert max(r.get("stime", 0) for r in raw) > 10  # the goal pause happened
     frames = list(read_rcg(rcg))
     last, count = None, 0

@@ -65,8 +65,6 @@ STATE_ILLEGAL_DEFENSE = 0x100000
 TEXT_VERSIONS = (4, 5, 6)
 JSON_VERSION = -1
 _GZIP_MAGIC = b"\x1f\x8b"
-_HEADER_KINDS = ("server_param", "player_param", "player_type")
-_HEADER_PREFIXES = tuple("(" + kind for kind in _HEADER_KINDS)
 
 
 class LogError(ValueError):
@@ -409,8 +407,6 @@ class _TextParser(_Base):
                     if lineno == 1:
                         continue  # ULGn, checked by read_rcg
                     self.other(line, lineno, header_only)
-                    if header_only and not line.startswith(_HEADER_PREFIXES):
-                        return
         except (EOFError, zlib.error, gzip.BadGzipFile) as exc:
             reason = "truncated gzip file" if isinstance(exc, EOFError) else f"corrupt gzip data ({exc})"
             if header_only:
@@ -509,7 +505,7 @@ class _JsonParser(_Base):
 
     def run(self, header_only: bool) -> Iterator[ShowFrame]:
         game = self.game
-        dec = json.JSONDecoder()
+        dec = json.JSONDecoder(strict=False)  # the server may log raw control bytes inside msg strings
         try:
             fh = open_text(game.path, game.compressed)
         except OSError as exc:
@@ -579,8 +575,6 @@ class _JsonParser(_Base):
                             yield frame
                     else:
                         self.other(kind, body, line_of_obj)
-                        if header_only and kind not in (*_HEADER_KINDS, "version", "timestamp"):
-                            return
             except (EOFError, zlib.error, gzip.BadGzipFile) as exc:
                 reason = "truncated gzip file" if isinstance(exc, EOFError) else f"corrupt gzip data ({exc})"
                 if header_only:
