@@ -35,18 +35,22 @@ KINDS = (
 )
 
 
+def _t(default: float, help: str) -> Any:
+    return field(default=default, metadata={"help": help})
+
+
 @dataclass(frozen=True)
 class Thresholds:
     """Checker thresholds in metres (ratios where noted); every field is a keyword of ``check``."""
 
-    duplicate_distance: float = 0.5  # two sample balls closer than this are near-duplicates
-    loo_warning: float = 5.0  # leave-one-out prediction this far from a given position: warning
-    loo_error: float = 10.0  # ... this far: error
-    fold_tolerance: float = 0.01  # player/ball signed-area ratio below -this: the map folds
-    degenerate_ratio: float = 1e-3  # |area ratio| below this (player not constant): the map collapses
-    player_distance: float = 1.0  # two players closer than this at a sample
-    pitch_margin: float = 1.0  # player positions more than this outside the lines
-    symmetry_tolerance: float = 0.5  # mirror partner's position off by more than this
+    duplicate_distance: float = _t(0.5, "two sample balls closer than this (m) are near-duplicates")
+    loo_warning: float = _t(5.0, "leave-one-out prediction this far (m) from a given position: warning")
+    loo_error: float = _t(10.0, "leave-one-out prediction this far (m) off: error")
+    fold_tolerance: float = _t(0.01, "player/ball signed-area ratio below minus this: the map folds")
+    degenerate_ratio: float = _t(1e-3, "|area ratio| below this (player not still): the map collapses")
+    player_distance: float = _t(1.0, "two players closer than this (m) at one sample")
+    pitch_margin: float = _t(1.0, "player positions more than this (m) outside the lines")
+    symmetry_tolerance: float = _t(0.5, "mirror partner's position off by more than this (m)")
 
     def __post_init__(self) -> None:
         for f in dataclasses.fields(self):

@@ -38,6 +38,16 @@ def _finite(text: str) -> float:
     return value
 
 
+def _count(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not a whole number: {text!r}") from None
+    if value < 0:
+        raise argparse.ArgumentTypeError(f"must be >= 0, got {value}")
+    return value
+
+
 def _pixels(text: str) -> int:
     try:
         value = int(text)
@@ -109,17 +119,20 @@ def _pair(v: tuple[float, float], width: int) -> str:
 
 
 # ----------------------------------------------------------------------------------------- check
-def _threshold_flags() -> list[tuple[str, str, float]]:
+def _threshold_flags() -> list[tuple[str, str, float, str]]:
     from formations.check import Thresholds
 
-    return [(f.name, "--" + f.name.replace("_", "-"), f.default) for f in dataclasses.fields(Thresholds)]
+    return [
+        (f.name, "--" + f.name.replace("_", "-"), f.default, f.metadata.get("help", ""))
+        for f in dataclasses.fields(Thresholds)
+    ]
 
 
 def _cmd_check(args: argparse.Namespace) -> int:
     from formations.check import check, has_errors, summary
 
     f = _load(args.file, args.mirror)
-    given = ((name, getattr(args, name)) for name, _, _ in _threshold_flags())
+    given = ((name, getattr(args, name)) for name, *_ in _threshold_flags())
     thresholds = {name: value for name, value in given if value is not None}
     findings = check(f, **thresholds)
     counts = {level: sum(summary(findings).get(level, {}).values()) for level in ("error", "warning", "info")}
@@ -192,9 +205,10 @@ def build_parser() -> argparse.ArgumentParser:
     c.add_argument("file")
     c.add_argument("--json", action="store_true", help="all findings as JSON on stdout")
     c.add_argument("--mirror", action="store_true", help="check the mirrored formation")
-    c.add_argument("--limit", type=int, default=10, help="findings shown per kind (0: all; default 10)")
-    for name, flag, default in _threshold_flags():
-        c.add_argument(flag, dest=name, type=_finite, default=None, metavar="V", help=f"default {default:g}")
+    c.add_argument("--limit", type=_count, default=10, help="findings shown per kind (0: all; default 10)")
+    for name, flag, default, text in _threshold_flags():
+        c.add_argument(flag, dest=name, type=_finite, default=None, metavar="V",
+                       help=f"{text} (default {default:g})")
     c.set_defaults(func=_cmd_check)
 
     v = sub.add_parser("convert", help="write the formation in another format")
