@@ -75,6 +75,8 @@ def _load_formation(path: str) -> Any:
         return formations.load(path)
     except formations.FormationError as exc:
         raise CliError(str(exc)) from None
+    except (ValueError, KeyError) as exc:
+        raise CliError(f"{path}: not a readable formation ({exc})") from None
     except OSError as exc:
         raise CliError(f"{path}: {exc.strerror or exc}") from None
 
