@@ -10,6 +10,7 @@ import argparse
 import dataclasses
 import json
 import math
+import os
 import sys
 from collections.abc import Sequence
 from typing import Any, NoReturn
@@ -237,6 +238,10 @@ def main(argv: Sequence[str] | None = None) -> int:
         return int(args.func(args))
     except FormationError as exc:
         return _fail(str(exc))
+    except BrokenPipeError:  # e.g. `... | head`: stop quietly, like a shell tool killed by SIGPIPE
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+        return 141
     except (OSError, ValueError, RuntimeError) as exc:  # unwritable output, bad threshold, no matplotlib
         return _fail(f"{type(exc).__name__}: {exc}" if isinstance(exc, OSError) else str(exc))
 
