@@ -143,7 +143,7 @@ def load_formations(cfg: Any) -> dict[str, Any]:
         path = cfg.formation_path(situation)
         if path not in loaded:
             loaded[path] = formations.load(str(path))
-            loaded[path].positions((0.0, 0.0))  # build the positioner now (it can take a good fraction of 1 s)
+            loaded[path].positions((0.0, 0.0))  # build the positioner now (up to ~0.5 s)
         out[situation] = loaded[path]
     return out
 

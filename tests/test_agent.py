@@ -169,9 +169,10 @@ def test_neck_points_the_head_at_the_ball() -> None:
 
 def test_target_is_cached_while_the_ball_stays_put() -> None:
     agent = make_agent(4)
+    before = agent.normal.calls  # the constructor warms the positioner up once
     for _ in range(5):
         agent.decide_view(view(x=-30.0, ball=(5.0, 5.0)))
-    assert agent.normal.calls == 1
+    assert agent.normal.calls - before == 1
 
 
 def test_view_of_reads_the_world_model() -> None:
