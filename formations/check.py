@@ -97,9 +97,7 @@ def check(formation: Formation, **thresholds: float) -> list[Finding]:
     players = np.asarray(formation.players, dtype=float).reshape(-1, N_PLAYERS, 2)
     findings: list[Finding] = []
     if balls.shape[0] == 0:
-        msg = f"no samples (method {formation.method}): nothing to check"
-        findings.append(Finding("info", "skipped", msg))
-        return findings
+        return check_grid(formation, th)
     findings += find_duplicates(balls, th.duplicate_distance)
     findings += find_close_players(players, th.player_distance)
     findings += find_off_pitch(players, th.pitch_margin)
@@ -110,6 +108,46 @@ def check(formation: Formation, **thresholds: float) -> list[Finding]:
     findings += find_asymmetry(formation, th.symmetry_tolerance)
     order = {level: i for i, level in enumerate(LEVELS)}
     return sorted(findings, key=lambda f: order[f.level])
+
+
+#: Ball grid (metres) on which formations without samples (SBSP) are evaluated.
+GRID_STEP = 2.5
+
+
+def check_grid(formation: Formation, th: Thresholds) -> list[Finding]:
+    """Formations without samples (SBSP): evaluate the positioner on a ball grid over the pitch and
+    report close players and off-pitch positions, one finding per player pair / player (worst ball)."""
+    xs = np.arange(-PITCH_HALF_LENGTH, PITCH_HALF_LENGTH + 1e-9, GRID_STEP)
+    ys = np.arange(-PITCH_HALF_WIDTH, PITCH_HALF_WIDTH + 1e-9, GRID_STEP)
+    gx, gy = np.meshgrid(xs, ys)
+    grid = np.stack([gx.ravel(), gy.ravel()], axis=1)
+    players = np.asarray(formation.positions(grid), dtype=float).reshape(-1, N_PLAYERS, 2)
+    note = Finding(
+        "info", "skipped", f"no samples (method {formation.method}): checked positions on a "
+        f"{GRID_STEP:g} m grid of {len(grid)} ball positions", value=float(len(grid)),
+    )
+    worst: dict[tuple[str, tuple[int, ...]], tuple[Finding, int]] = {}
+    raw = find_close_players(players, th.player_distance) + find_off_pitch(players, th.pitch_margin)
+    for f in raw:
+        key = (f.kind, f.players)
+        prev, n = worst.get(key, (None, 0))
+        better = prev is None or (
+            (f.value or 0.0) < (prev.value or 0.0) if f.kind == "close_players"
+            else (f.value or 0.0) > (prev.value or 0.0)
+        )
+        worst[key] = (f if better else prev, n + 1)  # type: ignore[assignment]
+    out = []
+    for (kind, unums), (f, n) in worst.items():
+        ball = grid[f.samples[0]]
+        what = f.message.split(": ", 1)[1]
+        out.append(
+            Finding(
+                f.level, kind, f"ball ({_xy(ball)}): {what} (at {n} of {len(grid)} grid balls; worst shown)",
+                players=unums, value=f.value, details={"ball": [float(ball[0]), float(ball[1])], "balls": n},
+            )
+        )
+    order = {level: i for i, level in enumerate(LEVELS)}
+    return sorted([*out, note], key=lambda f: order[f.level])
 
 
 def has_errors(findings: Iterable[Finding]) -> bool:

@@ -8,6 +8,7 @@ positioner for the fold ratios; the helios-base file read with the json module.
 
 from __future__ import annotations
 
+import dataclasses
 import json
 
 import numpy as np
@@ -17,7 +18,7 @@ from hypothesis import strategies as st
 
 from formations.check import Finding, Thresholds, check, find_folds, has_errors, loo_errors, summary
 from formations.delaunay import DelaunayPositioner
-from formations.model import Formation, Role
+from formations.model import Formation, Role, SBSPPlayer
 
 HELIOS_NORMAL = "reference/formations/helios-base/formations-dt/normal-formation.conf"
 
@@ -182,9 +183,32 @@ def test_bad_thresholds_are_rejected() -> None:
         Thresholds(loo_warning=5.0, loo_error=1.0)
 
 
-def test_no_samples_is_info_only() -> None:
-    f = Formation("empty", "static", ROLES)
-    assert [x.kind for x in check(f)] == ["skipped"]
+def sbsp_formation(players: list[SBSPPlayer]) -> Formation:
+    return Formation("sbsp", "sbsp", ROLES, sbsp=tuple(players))
+
+
+def spread_sbsp() -> list[SBSPPlayer]:
+    """11 SBSP players on a 10 m ladder, moving with the ball at 0.3 and clamped to the pitch."""
+    return [
+        SBSPPlayer((-45.0 + 9 * j, -25.0 + 5 * j), (0.3, 0.3), (-52.0, 52.0), (-33.0, 33.0))
+        for j in range(11)
+    ]
+
+
+def test_sbsp_is_checked_on_a_ball_grid() -> None:
+    n_grid = len(np.arange(-52.5, 52.5 + 1e-9, 2.5)) * len(np.arange(-34, 34 + 1e-9, 2.5))
+    clean = check(sbsp_formation(spread_sbsp()))
+    assert [(x.level, x.kind) for x in clean] == [("info", "skipped")]
+    assert clean[0].value == n_grid
+    players = spread_sbsp()
+    players[7] = dataclasses.replace(players[6])  # 8 copies 7: together at every ball
+    players[9] = SBSPPlayer((58.0, 0.0), (0.0, 0.0), (50.0, 60.0), (-5.0, 5.0))  # 5.5 m behind the line
+    findings = check(sbsp_formation(players))
+    (close,) = kinds(findings, "close_players")
+    assert close.players == (7, 8) and close.value == 0.0 and close.details["balls"] == n_grid
+    (off,) = kinds(findings, "off_pitch")
+    assert off.players == (10,) and off.value == pytest.approx(5.5) and off.details["balls"] == n_grid
+    assert has_errors(findings)
 
 
 @settings(max_examples=15, deadline=None)
