@@ -73,7 +73,7 @@ def _eval_kick(ev: Evaluator, snap: Snapshot, c: Candidate, mates_by_unum: dict,
     if t_recv >= NEVER:
         t_opp, who_opp = ev.first_of(ev.opps, bx, by, c.ux, c.uy, c.speed, horizon)
         lx, ly = ev.ball_at(bx, by, c.ux, c.uy, c.speed, t_opp if t_opp < NEVER else horizon)
-        return 0.0, _loss(lx, ly), f"{c.kind} unreachable for the receiver, opp {who_opp}@{t_opp}"
+        return 0.0, _loss(lx, ly), f"{c.kind} unreachable for the receiver, opp {who_opp}@{t_opp:.1f}"
     # The receiver takes the ball at the first reach, or lets it run to the target when he gets there in time.
     takes = [t_recv]
     if c.kind != "clear":
@@ -82,7 +82,7 @@ def _eval_kick(ev: Evaluator, snap: Snapshot, c: Candidate, mates_by_unum: dict,
         t_run = r.delay + max(0.0, math.hypot(c.tx - r.x, c.ty - r.y) - r.radius) / r.speed
         if t_run <= t_tgt <= horizon and math.ceil(t_tgt) > t_recv:
             takes.append(math.ceil(t_tgt))
-    lim = min(horizon, takes[-1] + OPP_LOOKAHEAD)
+    lim = min(horizon, math.ceil(takes[-1]) + OPP_LOOKAHEAD)
     t_opp, who_opp = ev.first_of(ev.opps, bx, by, c.ux, c.uy, c.speed, lim)
     conf = 1.0
     if c.kind in ("pass", "through") and recv[0].info is not None:
@@ -99,7 +99,7 @@ def _eval_kick(ev: Evaluator, snap: Snapshot, c: Candidate, mates_by_unum: dict,
         sk = pk * field_value(gx, gy) * factor + (1.0 - pk) * loss
         if sk > score:
             p, score, t_take = pk, sk, tk
-    return p, score, f"{c.kind} recv {who_recv}@{t_recv} take@{t_take} opp {who_opp}@{t_opp}"
+    return p, score, f"{c.kind} recv {who_recv}@{t_recv:.1f} take@{t_take:.1f} opp {who_opp}@{t_opp:.1f}"
 
 
 def _eval_hold(ev: Evaluator, snap: Snapshot) -> tuple[float, float, str]:

@@ -131,15 +131,17 @@ class Evaluator:
         self.mates = [make_reacher(t, snap.params_of(t.ptype), False) for t in snap.teammates]
 
     def first_reach(self, r: Reacher, bx: float, by: float, ux: float, uy: float, v0: float,
-                    horizon: int) -> int:
-        """First cycle in 1..horizon at which reacher r can be at the ball (NEVER when he cannot)."""
+                    horizon: int) -> float:
+        """Fractional first reach time of reacher r (ceil = first cycle in 1..horizon; NEVER when none)."""
         return self.first_of((r,), bx, by, ux, uy, v0, horizon)[0]
 
     def first_of(self, rs: Sequence[Reacher], bx: float, by: float, ux: float, uy: float, v0: float,
-                 horizon: int) -> tuple[int, int]:
-        """(cycle, unum) of the first of `rs` to reach the ball path within 1..horizon; (NEVER, 0) if none.
+                 horizon: int) -> tuple[float, int]:
+        """(time, unum) of the first of `rs` to reach the ball path in cycles 1..horizon; (NEVER, 0) if none.
 
-        A player is simulated only when his distance to the path is within his reach at the horizon.
+        The time is fractional: cycle t minus the share of a cycle he has to spare when the ball passes him
+        (so ties within a cycle go to the player who is there earlier). A player is simulated only when his
+        distance to the path is within his reach at the horizon.
         """
         d = self.decay
         k = 1.0 / (1.0 - d)
@@ -161,7 +163,7 @@ class Evaluator:
                 continue
             if intercept is not None and r.info is not None:
                 t = intercept(r.info, bx, by, v0 * ux, v0 * uy, hz)
-                t = NEVER if t is None or t > hz else max(int(t), 1)
+                t = NEVER if t is None or t > hz else max(float(t), 1.0)
             else:
                 t0 = r.delay + (h - rad) / sp
                 t = int(t0) + 1 if t0 > 1.0 else 1
@@ -176,16 +178,16 @@ class Evaluator:
                     vt *= d
                     rr = sp * (t - r.delay) + rad
                     e = s - a
-                    if e * e + h2 <= rr * rr:
-                        found = t
+                    q = e * e + h2
+                    if q <= rr * rr:
+                        # fractional arrival: how much earlier than this cycle he would be at the ball
+                        found = t - min(1.0, (rr - math.sqrt(q)) / sp)
                         break
                     t += 1
                 t = found
             if t < best:
                 best, who = t, r.unum
-                hz = t - 1
-                if hz < 1:
-                    break
+                hz = math.ceil(t)  # another player may still beat him within the same cycle
         return best, who
 
     def ball_at(self, bx: float, by: float, ux: float, uy: float, v0: float, t: float) -> tuple[float, float]:

@@ -1,0 +1,153 @@
+"""With-ball decisions in constructed situations whose right answer follows from the geometry."""
+
+from __future__ import annotations
+
+import math
+
+import pytest
+from test_tactics_evaluate import brute_first
+
+from team.tactics import Action, PlayerInfo, Snapshot, decide_with_ball, rank_actions
+from team.tactics.evaluate import Reacher
+from team.tactics.shoot import best_shot, on_target_probability
+
+GOALIE = True
+
+
+def snap(me, mates=(), opps=(), **kw) -> Snapshot:
+    """Ball 0.5 m in front of us, body facing +x."""
+    x, y = me
+    return Snapshot(x=x, y=y, ball_x=x + 0.5, ball_y=y, body=0.0, unum=10, teammates=mates, opponents=opps,
+                    **kw)
+
+
+DEEP_DEFENCE = [PlayerInfo(1, 50.0, 0.0, goalie=GOALIE), (2, 38.0, -12.0), (3, 38.0, 12.0), (4, 36.0, 0.0)]
+
+
+def test_open_teammate_far_ahead_gets_the_pass():
+    # Team-mate 9 is 24 m ahead with nobody within 15 m of the lane; other opponents far to the sides.
+    s = snap((-10.0, 0.0), mates=[(9, 15.0, 0.0), (6, -18.0, 15.0)],
+             opps=[*DEEP_DEFENCE, (7, -20.0, 28.0), (8, -20.0, -28.0)])
+    a = decide_with_ball(s)
+    assert a.kind in ("pass", "through") and a.receiver == 9
+    assert abs(a.direction) < 10.0 and a.success > 0.8
+
+
+def test_opponent_in_the_lane_blocks_that_pass():
+    # Same, with an opponent standing on the line ball -> team-mate, 12 m out: the ball runs into him.
+    s = snap((-10.0, 0.0), mates=[(9, 15.0, 0.0), (6, -18.0, 15.0)],
+             opps=[*DEEP_DEFENCE, (5, 2.0, 0.0), (7, -20.0, 28.0), (8, -20.0, -28.0)])
+    a = decide_with_ball(s)
+    assert not (a.kind in ("pass", "through") and a.receiver == 9 and abs(a.direction) < 5.0)
+    lane = [b for b in rank_actions(s) if b.receiver == 9 and abs(b.direction) < 5.0]
+    assert lane and all(b.success < 0.2 for b in lane)
+
+
+def test_clear_shot_at_an_empty_goal():
+    s = snap((38.0, 0.0), mates=[(9, 25.0, 10.0)], opps=[(5, 0.0, 0.0), (6, 10.0, 20.0)])
+    a = decide_with_ball(s)
+    assert a.kind == "shoot"
+    assert a.target[0] == 52.5 and abs(a.target[1]) < 7.01
+    assert a.success > 0.9
+
+
+def test_goalie_covering_the_left_post_means_shooting_right():
+    # Left = -y in our frame (we look towards +x, +y is to our right).
+    goalie = PlayerInfo(1, 51.5, -5.5, goalie=GOALIE)
+    s = snap((38.0, 0.0), mates=[(9, 30.0, 15.0)], opps=[goalie, (2, 20.0, -20.0)])
+    a = decide_with_ball(s)
+    assert a.kind == "shoot" and a.target[1] > 2.0
+    gy, p, _ = best_shot(s)
+    assert gy > 2.0 and p > 0.5
+    # and mirrored
+    s2 = snap((38.0, 0.0), mates=[(9, 30.0, -15.0)], opps=[PlayerInfo(1, 51.5, 5.5, goalie=GOALIE)])
+    gy2, _, _ = best_shot(s2)
+    assert gy2 < -2.0
+
+
+def test_under_pressure_deep_in_our_half_without_a_safe_pass_clears():
+    # Pressed from behind and both sides in front of our goal; every team-mate has an opponent 1.2 m from
+    # him towards the ball, so every pass runs into a marker first.
+    # The field ahead is empty, so a long kick forward is lost far from our goal at worst.
+    me = (-44.0, 8.0)
+    mates = [(2, -49.0, -6.0), (3, -42.0, 24.0), (4, -38.0, -16.0), (5, -47.0, 18.0)]
+    bx, by = me[0] + 0.5, me[1]
+    opps = [(9, -45.5, 8.0), (10, -44.0, 10.0), (11, -44.0, 6.0)]
+    for i, (_, tx, ty) in enumerate(mates):
+        d = math.hypot(bx - tx, by - ty)
+        opps.append((i + 1, tx + 1.2 * (bx - tx) / d, ty + 1.2 * (by - ty) / d))
+    s = snap(me, mates=mates, opps=opps)
+    a = decide_with_ball(s)
+    assert a.kind == "clear", a
+    assert a.speed > 2.0 and a.direction == pytest.approx(math.degrees(math.atan2(a.target[1] - by,
+                                                                                 a.target[0] - bx)))
+
+
+def test_offside_receiver_gets_no_pass_in_play_on_but_does_from_a_kick_in():
+    # second-last opponent at x=20: team-mate 9 at x=30 is beyond it
+    opps = [PlayerInfo(1, 50.0, 0.0, goalie=GOALIE), (2, 20.0, -15.0), (3, 15.0, 15.0)]
+    s = snap((0.0, 0.0), mates=[(9, 30.0, 0.0), (7, 10.0, -20.0)], opps=opps)
+    assert s.offside_line == 20.0
+    acts = rank_actions(s)
+    assert not any(a.receiver == 9 for a in acts)
+    s_ki = snap((0.0, 0.0), mates=[(9, 30.0, 0.0), (7, 10.0, -20.0)], opps=opps, play_mode="kick_in_our")
+    assert any(a.receiver == 9 for a in rank_actions(s_ki))
+
+
+def test_candidate_counts_are_bounded_and_hold_is_always_available():
+    mates = [(u, -40.0 + 8 * u, (-1) ** u * 3.0 * u) for u in range(2, 12)]
+    opps = [(u, -35.0 + 8 * u, (-1) ** (u + 1) * 3.0 * u) for u in range(1, 12)]
+    acts = rank_actions(snap((0.0, 0.0), mates=mates, opps=opps))
+    assert len(acts) <= 50
+    assert sum(a.kind == "hold" for a in acts) == 1
+    assert all(isinstance(a, Action) and -1.0 <= a.score <= 1.0 and 0.0 <= a.success <= 1.0 for a in acts)
+
+
+def test_pluggable_intercept_function_gives_the_same_decision_as_the_built_in_model():
+    """An InterceptFn that steps the ball (the brute-force oracle) must agree with the closed form."""
+    from team.tactics.evaluate import GOALIE_DELAY, MATE_DELAY, OPP_DELAY
+
+    s = snap((-10.0, 0.0), mates=[(9, 15.0, 0.0), (6, -18.0, 15.0)],
+             opps=[*DEEP_DEFENCE, (5, 2.0, 0.0), (7, -20.0, 28.0)])
+    calls = []
+    ours = {p.unum for p in s.teammates} | {s.unum}
+
+    def stepper(p: PlayerInfo, bx, by, bvx, bvy, horizon):
+        calls.append(p.unum)
+        v0 = math.hypot(bvx, bvy)
+        if p.unum in ours and p.unum != s.unum:
+            delay, radius = MATE_DELAY, 1.085
+        elif p.unum == s.unum:
+            return None  # exercised via dribbles below
+        else:
+            delay = GOALIE_DELAY if p.goalie else OPP_DELAY
+            radius = 1.2 + 0.2 if p.goalie else 1.085 + 0.2
+        t = brute_first(Reacher(p.unum, p.x + p.vx, p.y + p.vy, 1.0, radius, delay, p), bx, by,
+                        bvx / v0, bvy / v0, v0, horizon)
+        return None if t > horizon else t
+
+    ref = {(a.kind, a.target, a.receiver): a.success for a in rank_actions(s)
+           if a.kind in ("pass", "through")}
+    got = {(a.kind, a.target, a.receiver): a.success for a in rank_actions(s, stepper)
+           if a.kind in ("pass", "through")}
+    assert calls and ref.keys() == got.keys()
+    for k, v in ref.items():
+        assert got[k] == pytest.approx(v, abs=1e-9), k
+
+
+def test_on_target_probability():
+    from statistics import NormalDist
+
+    assert on_target_probability(0.0, 0.0) == pytest.approx(1.0)
+    assert on_target_probability(3.0, 20.0) == pytest.approx(on_target_probability(-3.0, 20.0))
+    sd = 0.1 + 0.03 * 20.0
+    n = NormalDist(3.0, sd)
+    assert on_target_probability(3.0, 20.0) == pytest.approx(n.cdf(7.01 - 0.15) - n.cdf(-7.01 + 0.15))
+    assert on_target_probability(6.9, 20.0) < 0.5 < on_target_probability(5.0, 20.0)
+
+
+def test_bad_snapshot_input_is_a_clear_error():
+    with pytest.raises(ValueError, match="ball_x"):
+        Snapshot(x=0.0, y=0.0, ball_x=float("nan"), ball_y=0.0)
+    with pytest.raises(ValueError, match="player entry"):
+        Snapshot(x=0.0, y=0.0, ball_x=0.0, ball_y=0.0, teammates=[(1, 2.0)])

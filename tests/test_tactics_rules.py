@@ -1,0 +1,134 @@
+"""Offside lines (doc §6), marking geometry, tackle probability (doc §5.5) and the field value's shape."""
+
+from __future__ import annotations
+
+import itertools
+import math
+
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from team.tactics.field_value import field_value
+from team.tactics.mark import mark_point, mark_target
+from team.tactics.offside import (
+    cap_at_offside,
+    is_offside_position,
+    offside_applies,
+    offside_line_for_them,
+    offside_line_for_us,
+)
+from team.tactics.tackle import danger_at, tackle_probability, tackle_worth_it
+
+# ---- offside ---------------------------------------------------------------------------------------------
+
+
+def test_offside_line_for_us_is_second_last_opponent_ball_or_halfway():
+    opps = [51.0, 30.0, 20.0, 5.0]  # goalie deepest, second-last at 30
+    assert offside_line_for_us(opps, ball_x=10.0) == 30.0
+    assert offside_line_for_us(opps, ball_x=35.0) == 35.0  # ball ahead of the defence
+    assert offside_line_for_us([-5.0, -10.0, -20.0], ball_x=-30.0) == 0.0  # never inside our half
+    # one opponent seen: the unseen ones may stand deeper, so the seen one is the line
+    assert offside_line_for_us([25.0], ball_x=0.0) == 25.0
+    assert offside_line_for_us([], ball_x=3.0) == 52.5
+
+
+def test_offside_line_for_them_mirrors_ours():
+    ours = [-51.0, -30.0, -20.0, 0.0]
+    assert offside_line_for_them(ours, ball_x=-10.0) == -30.0
+    assert offside_line_for_them(ours, ball_x=-40.0) == -40.0
+    assert offside_line_for_them([5.0, 10.0], ball_x=20.0) == 0.0
+
+
+def test_cap_at_offside_line():
+    assert cap_at_offside(40.0, 5.0, line=30.0) == (29.5, 5.0)
+    assert cap_at_offside(40.0, 5.0, line=30.0, margin=1.0) == (29.0, 5.0)
+    assert cap_at_offside(20.0, -3.0, line=30.0) == (20.0, -3.0)  # onside targets are kept
+    assert is_offside_position(30.1, 30.0) and not is_offside_position(30.0, 30.0)
+
+
+def test_offside_exempt_restarts():
+    assert offside_applies("play_on") and offside_applies("free_kick_our")
+    for mode in ("goal_kick_our", "kick_in_our", "corner_kick_our"):
+        assert not offside_applies(mode)
+
+
+# ---- marking --------------------------------------------------------------------------------------------
+
+pos = st.tuples(st.floats(-50, 50), st.floats(-33, 33))
+
+
+@settings(max_examples=200, deadline=None)
+@given(o=pos, dist=st.floats(0.5, 5.0))
+def test_mark_point_is_on_segment_to_our_goal(o, dist):
+    ox, oy = o
+    gx, gy = -52.5, 0.0
+    mx, my = mark_point(ox, oy, dist)
+    seg = math.hypot(gx - ox, gy - oy)
+    cross = (gx - ox) * (my - oy) - (gy - oy) * (mx - ox)
+    assert abs(cross) <= 1e-6 * max(1.0, seg)
+    # between the opponent and the goal, at `dist` from the opponent (or the goal if closer)
+    assert math.hypot(mx - ox, my - oy) == pytest.approx(min(dist, seg), abs=1e-6)
+    assert math.hypot(mx - gx, my - gy) <= seg + 1e-9
+
+
+def test_mark_target_picks_the_dangerous_nearby_opponent():
+    opps = [(9, -30.0, 5.0), (10, 10.0, 0.0), (11, -20.0, -25.0)]
+    tx, ty, unum = mark_target(-25.0, 0.0, opps, ball_x=-20.0, ball_y=10.0)
+    assert unum == 9  # nearest to our goal and to the ball, within reach
+    assert (tx, ty) == pytest.approx(mark_point(-30.0, 5.0))
+    assert tx < -30.0  # goal-side
+    assert mark_target(-25.0, 0.0, opps, -20.0, 10.0, taken=[9]) is None  # the others are > 15 m away
+    tx, ty, unum = mark_target(-25.0, 0.0, opps, -20.0, 10.0, taken=[9], radius=30.0)
+    assert unum == 11  # no. 10 is 35 m away
+    assert mark_target(40.0, 30.0, opps, 0.0, 0.0, radius=5.0) is None
+
+
+# ---- tackle (doc §5.5) ---------------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize(
+    ("bx", "by", "body", "foul", "expected"),
+    [
+        (1.0, 0.5, 0.0, False, 1 - (1.0 / 2.0) ** 6 - (0.5 / 1.25) ** 6),
+        (1.5, 0.0, 0.0, False, 1 - 0.75**6),
+        (0.0, 1.0, 90.0, False, 1 - 0.5**6),  # facing +y: the ball 1 m straight ahead
+        (1.0, 0.5, 0.0, True, 1 - 0.5**10 - 0.4**10),  # intentional foul exponent 10
+        (-0.5, 0.0, 0.0, False, 0.0),  # behind: tackle_back_dist 0 fails at once
+        (2.5, 0.0, 0.0, False, 0.0),  # beyond tackle_dist
+        (0.5, 1.3, 0.0, False, 0.0),  # beyond tackle_width
+    ],
+)
+def test_tackle_probability_formula(bx, by, body, foul, expected):
+    assert tackle_probability(0.0, 0.0, body, bx, by, foul=foul) == pytest.approx(max(0.0, expected))
+
+
+def test_tackle_probability_is_translation_invariant():
+    a = tackle_probability(0.0, 0.0, 30.0, 1.2 * math.cos(math.radians(40)), 1.2 * math.sin(math.radians(40)))
+    b = tackle_probability(10.0, -7.0, 30.0, 10.0 + 1.2 * math.cos(math.radians(40)),
+                           -7.0 + 1.2 * math.sin(math.radians(40)))
+    lx, ly = 1.2 * math.cos(math.radians(10)), 1.2 * math.sin(math.radians(10))
+    assert a == pytest.approx(b) == pytest.approx(1 - (lx / 2) ** 6 - (ly / 1.25) ** 6)
+
+
+def test_tackle_worth_it():
+    assert not tackle_worth_it(0.99, opponent_controls=False, we_reach_first=False)
+    assert not tackle_worth_it(0.99, opponent_controls=True, we_reach_first=True)
+    assert tackle_worth_it(0.85, True, False)
+    assert not tackle_worth_it(0.5, True, False, danger=0.0)
+    assert tackle_worth_it(0.5, True, False, danger=danger_at(-45.0, 0.0))
+    assert danger_at(-50.0, 0.0) == 1.0 and danger_at(40.0, 0.0) == 0.0
+
+
+# ---- field value ----------------------------------------------------------------------------------------
+
+
+def test_field_value_shape():
+    xs = [-50.0, -30.0, -10.0, 0.0, 10.0, 30.0, 45.0, 52.0]
+    vals = [field_value(x, 0.0) for x in xs]
+    assert all(a < b for a, b in itertools.pairwise(vals))  # closer to their goal is better
+    for x in (-20.0, 0.0, 30.0):
+        assert field_value(x, 0.0) > field_value(x, 15.0) > field_value(x, 30.0)  # central is better
+    assert field_value(-40.0, 0.0) < field_value(-34.0, 0.0) - 0.1  # own penalty area penalised
+    assert field_value(53.0, 0.0) == 0.0 and field_value(0.0, -34.5) == 0.0
+    assert all(0.0 <= field_value(x, y) <= 1.0 for x in range(-52, 53, 4) for y in range(-34, 35, 4))
