@@ -181,7 +181,11 @@ def _cmd_plot(args: argparse.Namespace) -> int:
     f = _load(args.file, args.mirror)
     ball = tuple(args.ball)
     size = tuple(args.size) if args.size else None
-    if args.compare:
+    if args.map is not None:
+        from formations.plot import plot_player_map
+
+        plot_player_map(f, args.map, args.output, ball=ball, **({"size": size} if size else {}))
+    elif args.compare:
         plot_compare([f, *args.compare], ball, args.output, **({"size": size} if size else {}))
     else:
         plot_formation(f, ball, args.output, **({"size": size} if size else {}))
@@ -225,6 +229,8 @@ def build_parser() -> argparse.ArgumentParser:
     g.add_argument("-o", "--output", required=True, help="PNG file to write")
     g.add_argument("--compare", action="append", choices=[m for m in METHODS if m != "sbsp"],
                    help="add a panel with this method trained on the same samples (repeatable)")
+    g.add_argument("--map", type=int, metavar="UNUM",
+                   help="instead: this player's map (ball triangles and their image; folds in red)")
     g.add_argument("--size", nargs=2, type=_pixels, metavar=("W", "H"), help="picture size in pixels")
     g.add_argument("--mirror", action="store_true", help="complete the y >= 0 half by mirroring first")
     g.set_defaults(func=_cmd_plot)

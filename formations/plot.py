@@ -242,3 +242,62 @@ def plot_compare(
             reference = pos
     _save(fig, path)
     return fig
+
+
+def plot_player_map(
+    formation: Formation,
+    unum: int,
+    path: str | os.PathLike[str] | None = None,
+    *,
+    ball: Any = None,
+    size: tuple[int, int] | None = None,
+    fold_tolerance: float = 0.01,
+) -> Any:
+    """Two panels for one player: the ball triangulation and its image at the player's positions.
+
+    Triangles where the player's map folds (its triangle is reversed, see ``formations.check``) are
+    red in both panels, so overlapping red triangles on the right show where the map folds over.
+    """
+    mpl = _mpl()
+    if not 1 <= int(unum) <= len(formation.roles):
+        raise FormationError(f"uniform number {unum} is not 1..{len(formation.roles)}")
+    j = int(unum) - 1
+    balls = np.asarray(formation.balls, dtype=float).reshape(-1, 2)
+    tris = sample_triangles(formation)
+    if not tris.size:
+        raise FormationError(f"{formation.name}: a player map needs at least 3 samples that form triangles")
+    mine = np.asarray(formation.players, dtype=float)[:, j, :]
+    a, b, c = (balls[tris[:, k]] for k in range(3))
+    pa, pb, pc = (mine[tris[:, k]] for k in range(3))
+    cross_b = (b - a)[:, 0] * (c - a)[:, 1] - (b - a)[:, 1] * (c - a)[:, 0]
+    cross_p = (pb - pa)[:, 0] * (pc - pa)[:, 1] - (pb - pa)[:, 1] * (pc - pa)[:, 0]
+    folded = cross_p / np.where(cross_b == 0, np.inf, cross_b) < -fold_tolerance
+    size = size or (PANEL_SIZE[0] * 2, PANEL_SIZE[1])
+    fig = _figure(size)
+    role = formation.roles[j]
+    for k, (pts, label) in enumerate(((balls, "ball samples"), (mine, f"player {unum} ({role.name})"))):
+        ax = fig.add_axes((k / 2 + 0.005, 0.01, 0.49, 0.93))
+        draw_pitch(ax)
+        polys = pts[tris]
+        ax.add_collection(
+            mpl.collections.PolyCollection(
+                polys[~folded], facecolors="#ffffff", edgecolors="#ffffff", linewidths=0.5, alpha=0.25,
+                zorder=2, gid="unfolded",
+            )
+        )
+        ax.add_collection(
+            mpl.collections.PolyCollection(
+                polys[folded], facecolors="#e0302a", edgecolors="#7a0000", linewidths=0.6, alpha=0.6,
+                zorder=3, gid="folded",
+            )
+        )
+        ax.scatter(pts[:, 0], pts[:, 1], s=6, c="#e8e8e8", zorder=4, gid="vertices")
+        if ball is not None:
+            bxy = _ball_xy(ball)
+            where = bxy if k == 0 else tuple(np.asarray(formation.positions(bxy))[j])
+            ax.scatter([where[0]], [where[1]], s=60, c="white" if k == 0 else "#1f4fbf",
+                       edgecolors="black", linewidths=1.0, zorder=7, gid="ball" if k == 0 else "player")
+        ax.set_title(f"{formation.name}: {label}; {int(folded.sum())} of {len(tris)} triangles folded",
+                     fontsize=10)
+    _save(fig, path)
+    return fig

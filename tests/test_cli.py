@@ -127,6 +127,9 @@ def test_plot_writes_png(clean_file: Path, tmp_path: Path) -> None:
     assert main(["plot", str(clean_file), "--ball", "5", "5", "-o", str(out2), "--compare", "ngnet"]) == 0
     w, h = png_size(out2)
     assert w == 2 * h * 1000 // 700
+    out3 = tmp_path / "m.png"
+    assert main(["plot", str(clean_file), "--ball", "5", "5", "-o", str(out3), "--map", "9"]) == 0
+    assert png_size(out3) == (2000, 700)
 
 
 @pytest.mark.parametrize(
@@ -142,6 +145,7 @@ def test_plot_writes_png(clean_file: Path, tmp_path: Path) -> None:
         (["frobnicate"], "invalid choice"),
         (["plot", "{clean}", "-o", "{tmp}/p.png"], "--ball"),
         (["show", "{garbage}"], "garbage.yaml"),
+        (["plot", "{clean}", "--ball", "0", "0", "-o", "{tmp}/m.png", "--map", "0"], "uniform number 0"),
     ],
 )
 def test_bad_input_exits_2_with_one_line(

@@ -132,3 +132,43 @@ def test_missing_matplotlib_gives_install_hint(monkeypatch: pytest.MonkeyPatch) 
     with pytest.raises(PlotUnavailable) as exc:
         plot_formation(affine_formation(), (0, 0), None)
     assert str(exc.value) == INSTALL_HINT == "install the plot extra: pip install delaunay-fc[plot]"
+
+
+def test_player_map_marks_the_folded_triangles(tmp_path: Path) -> None:
+    from test_check import index_of
+
+    from formations.delaunay import DelaunayPositioner
+    from formations.plot import plot_player_map
+
+    f = affine_formation()
+    k = index_of(f, 12.5, -10.0)
+    f.players[k, [6, 7]] = f.players[k, [7, 6]]  # swap 7 and 8 at sample k
+    out = tmp_path / "m.png"
+    fig = plot_player_map(f, 7, out, ball=(12.5, -10.0), size=(800, 300))
+    assert png_size(out) == (800, 300)
+    left, right = fig.axes
+    np.testing.assert_allclose(by_gid(left, "vertices").get_offsets(), f.balls)
+    np.testing.assert_allclose(by_gid(right, "vertices").get_offsets(), f.players[:, 6])
+    # Oracle: triangles where the positioner's finite-difference Jacobian for player 7 is negative.
+    pos = DelaunayPositioner(f.balls, f.players)
+    h = 1e-5
+    expected = []
+    for t in pos.triangles:
+        c = f.balls[t].mean(axis=0)
+        p0 = pos.positions(c)[6]
+        jx = (pos.positions(c + np.array([h, 0.0]))[6] - p0) / h
+        jy = (pos.positions(c + np.array([0.0, h]))[6] - p0) / h
+        if jx[0] * jy[1] - jx[1] * jy[0] < -0.01:
+            expected.append(sorted(map(tuple, f.balls[t])))
+    got = [sorted(map(tuple, poly[:3])) for poly in (p.vertices for p in by_gid(left, "folded").get_paths())]
+    assert expected and sorted(got) == sorted(expected)
+    assert all((12.5, -10.0) in tri for tri in got)  # every fold touches the swapped sample
+    np.testing.assert_allclose(by_gid(right, "player").get_offsets(), [f.players[k, 6]], atol=1e-9)
+
+
+def test_player_map_bad_unum() -> None:
+    from formations.model import FormationError
+    from formations.plot import plot_player_map
+
+    with pytest.raises(FormationError, match="uniform number 12"):
+        plot_player_map(affine_formation(), 12)
