@@ -227,10 +227,11 @@ def build_parser() -> argparse.ArgumentParser:
     g.add_argument("file")
     g.add_argument("--ball", nargs=2, type=_finite, metavar=("X", "Y"), required=True)
     g.add_argument("-o", "--output", required=True, help="PNG file to write")
-    g.add_argument("--compare", action="append", choices=[m for m in METHODS if m != "sbsp"],
-                   help="add a panel with this method trained on the same samples (repeatable)")
-    g.add_argument("--map", type=int, metavar="UNUM",
-                   help="instead: this player's map (ball triangles and their image; folds in red)")
+    panels = g.add_mutually_exclusive_group()
+    panels.add_argument("--compare", action="append", choices=[m for m in METHODS if m != "sbsp"],
+                        help="add a panel with this method trained on the same samples (repeatable)")
+    panels.add_argument("--map", type=int, metavar="UNUM",
+                        help="instead: this player's map (ball triangles and their image; folds in red)")
     g.add_argument("--size", nargs=2, type=_pixels, metavar=("W", "H"), help="picture size in pixels")
     g.add_argument("--mirror", action="store_true", help="complete the y >= 0 half by mirroring first")
     g.set_defaults(func=_cmd_plot)
