@@ -17,6 +17,7 @@ import time
 from team.tactics import Snapshot, decide_with_ball
 from team.tactics.candidates import generate
 from team.tactics.evaluate import Evaluator
+from team.tactics.reach import skill_intercept
 
 
 def random_snapshot(rng: random.Random) -> Snapshot:
@@ -35,6 +36,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--n", type=int, default=300, help="number of random situations (default 300)")
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--repeat", type=int, default=3, help="timed runs per situation, best kept (default 3)")
+    ap.add_argument("--skill", action="store_true",
+                    help="also time the team.skills.intercept reach model (tactics.reach.skill_intercept)")
     args = ap.parse_args(argv)
     if args.n < 1 or args.repeat < 1:
         print("bench_tactics: --n and --repeat must be >= 1", file=sys.stderr)
@@ -45,15 +48,23 @@ def main(argv: list[str] | None = None) -> int:
         decide_with_ball(s)
     times, base, counts = [], [], []
     clock = time.process_time
+    skill_times, agree = [], 0
     for s in snaps:
-        tb = td = float("inf")
+        tb = td = ts = float("inf")
         for _ in range(args.repeat):
             t0 = clock()
             Evaluator(s)
             t1 = clock()
-            decide_with_ball(s)
+            a = decide_with_ball(s)
             t2 = clock()
             tb, td = min(tb, t1 - t0), min(td, t2 - t1)
+            if args.skill:
+                t3 = clock()
+                b = decide_with_ball(s, skill_intercept(s))
+                ts = min(ts, clock() - t3)
+        if args.skill:
+            skill_times.append(ts)
+            agree += (a.kind, a.receiver) == (b.kind, b.receiver)
         base.append(tb)
         times.append(td)
         counts.append(len(generate(s)) + 1)
@@ -63,6 +74,12 @@ def main(argv: list[str] | None = None) -> int:
     print(f"candidates per call: mean {statistics.fmean(counts):.1f}, max {max(counts)}")
     print(f"baseline (Evaluator setup only): mean {statistics.fmean(base) * 1e3:.3f} ms; "
           f"decide/baseline = {mean / statistics.fmean(base):.1f}x")
+    if args.skill:
+        ms = statistics.fmean(skill_times)
+        med = statistics.median(skill_times)
+        print(f"with skill_intercept: mean {ms * 1e3:.3f} ms, median {med * 1e3:.3f} ms,"
+              f" max {max(skill_times) * 1e3:.3f} ms ({ms / mean:.2f}x the built-in model); same kind and"
+              f" receiver in {agree}/{args.n} situations")
     return 0
 
 

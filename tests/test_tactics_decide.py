@@ -9,9 +9,20 @@ from test_tactics_evaluate import brute_first
 
 from team.tactics import Action, PlayerInfo, Snapshot, decide_with_ball, rank_actions
 from team.tactics.evaluate import Reacher
+from team.tactics.reach import skill_intercept
 from team.tactics.shoot import best_shot, on_target_probability
 
 GOALIE = True
+MODELS = ["builtin", "skill"]
+
+
+def decide(s: Snapshot, model: str) -> Action:
+    """decide_with_ball with the built-in reach model or the ball-skills interception model."""
+    return decide_with_ball(s, skill_intercept(s) if model == "skill" else None)
+
+
+def ranked(s: Snapshot, model: str) -> list[Action]:
+    return rank_actions(s, skill_intercept(s) if model == "skill" else None)
 
 
 def snap(me, mates=(), opps=(), **kw) -> Snapshot:
@@ -24,38 +35,42 @@ def snap(me, mates=(), opps=(), **kw) -> Snapshot:
 DEEP_DEFENCE = [PlayerInfo(1, 50.0, 0.0, goalie=GOALIE), (2, 38.0, -12.0), (3, 38.0, 12.0), (4, 36.0, 0.0)]
 
 
-def test_open_teammate_far_ahead_gets_the_pass():
+@pytest.mark.parametrize("model", MODELS)
+def test_open_teammate_far_ahead_gets_the_pass(model):
     # Team-mate 9 is 24 m ahead with nobody within 15 m of the lane; other opponents far to the sides.
     s = snap((-10.0, 0.0), mates=[(9, 15.0, 0.0), (6, -18.0, 15.0)],
              opps=[*DEEP_DEFENCE, (7, -20.0, 28.0), (8, -20.0, -28.0)])
-    a = decide_with_ball(s)
+    a = decide(s, model)
     assert a.kind in ("pass", "through") and a.receiver == 9
     assert abs(a.direction) < 10.0 and a.success > 0.8
 
 
-def test_opponent_in_the_lane_blocks_that_pass():
+@pytest.mark.parametrize("model", MODELS)
+def test_opponent_in_the_lane_blocks_that_pass(model):
     # Same, with an opponent standing on the line ball -> team-mate, 12 m out: the ball runs into him.
     s = snap((-10.0, 0.0), mates=[(9, 15.0, 0.0), (6, -18.0, 15.0)],
              opps=[*DEEP_DEFENCE, (5, 2.0, 0.0), (7, -20.0, 28.0), (8, -20.0, -28.0)])
-    a = decide_with_ball(s)
+    a = decide(s, model)
     assert not (a.kind in ("pass", "through") and a.receiver == 9 and abs(a.direction) < 5.0)
-    lane = [b for b in rank_actions(s) if b.receiver == 9 and abs(b.direction) < 5.0]
+    lane = [b for b in ranked(s, model) if b.receiver == 9 and abs(b.direction) < 5.0]
     assert lane and all(b.success < 0.2 for b in lane)
 
 
-def test_clear_shot_at_an_empty_goal():
+@pytest.mark.parametrize("model", MODELS)
+def test_clear_shot_at_an_empty_goal(model):
     s = snap((38.0, 0.0), mates=[(9, 25.0, 10.0)], opps=[(5, 0.0, 0.0), (6, 10.0, 20.0)])
-    a = decide_with_ball(s)
+    a = decide(s, model)
     assert a.kind == "shoot"
     assert a.target[0] == 52.5 and abs(a.target[1]) < 7.01
     assert a.success > 0.9
 
 
-def test_goalie_covering_the_left_post_means_shooting_right():
+@pytest.mark.parametrize("model", MODELS)
+def test_goalie_covering_the_left_post_means_shooting_right(model):
     # Left = -y in our frame (we look towards +x, +y is to our right).
     goalie = PlayerInfo(1, 51.5, -5.5, goalie=GOALIE)
     s = snap((38.0, 0.0), mates=[(9, 30.0, 15.0)], opps=[goalie, (2, 20.0, -20.0)])
-    a = decide_with_ball(s)
+    a = decide(s, model)
     assert a.kind == "shoot" and a.target[1] > 2.0
     gy, p, _ = best_shot(s)
     assert gy > 2.0 and p > 0.5
@@ -65,7 +80,8 @@ def test_goalie_covering_the_left_post_means_shooting_right():
     assert gy2 < -2.0
 
 
-def test_under_pressure_deep_in_our_half_without_a_safe_pass_clears():
+@pytest.mark.parametrize("model", MODELS)
+def test_under_pressure_deep_in_our_half_without_a_safe_pass_clears(model):
     # Pressed from behind and both sides in front of our goal; every team-mate has an opponent 1.2 m from
     # him towards the ball, so every pass runs into a marker first.
     # The field ahead is empty, so a long kick forward is lost far from our goal at worst.
@@ -77,21 +93,22 @@ def test_under_pressure_deep_in_our_half_without_a_safe_pass_clears():
         d = math.hypot(bx - tx, by - ty)
         opps.append((i + 1, tx + 1.2 * (bx - tx) / d, ty + 1.2 * (by - ty) / d))
     s = snap(me, mates=mates, opps=opps)
-    a = decide_with_ball(s)
+    a = decide(s, model)
     assert a.kind == "clear", a
     assert a.speed > 2.0 and a.direction == pytest.approx(math.degrees(math.atan2(a.target[1] - by,
                                                                                  a.target[0] - bx)))
 
 
-def test_offside_receiver_gets_no_pass_in_play_on_but_does_from_a_kick_in():
+@pytest.mark.parametrize("model", MODELS)
+def test_offside_receiver_gets_no_pass_in_play_on_but_does_from_a_kick_in(model):
     # second-last opponent at x=20: team-mate 9 at x=30 is beyond it
     opps = [PlayerInfo(1, 50.0, 0.0, goalie=GOALIE), (2, 20.0, -15.0), (3, 15.0, 15.0)]
     s = snap((0.0, 0.0), mates=[(9, 30.0, 0.0), (7, 10.0, -20.0)], opps=opps)
     assert s.offside_line == 20.0
-    acts = rank_actions(s)
+    acts = ranked(s, model)
     assert not any(a.receiver == 9 for a in acts)
     s_ki = snap((0.0, 0.0), mates=[(9, 30.0, 0.0), (7, 10.0, -20.0)], opps=opps, play_mode="kick_in_our")
-    assert any(a.receiver == 9 for a in rank_actions(s_ki))
+    assert any(a.receiver == 9 for a in ranked(s_ki, model))
 
 
 def test_candidate_counts_are_bounded_and_hold_is_always_available():

@@ -132,3 +132,19 @@ def test_field_value_shape():
     assert field_value(-40.0, 0.0) < field_value(-34.0, 0.0) - 0.1  # own penalty area penalised
     assert field_value(53.0, 0.0) == 0.0 and field_value(0.0, -34.5) == 0.0
     assert all(0.0 <= field_value(x, y) <= 1.0 for x in range(-52, 53, 4) for y in range(-34, 35, 4))
+
+
+def test_should_tackle_from_a_snapshot():
+    from team.tactics import Snapshot
+    from team.tactics.tackle import should_tackle
+
+    # opponent has the ball 1.5 m in front of us, near our goal: p = 1 - 0.75^6 = 0.822 -> tackle
+    s = Snapshot(x=-45.0, y=0.0, ball_x=-43.5, ball_y=0.0, body=0.0, opponents=[(9, -43.0, 0.5)])
+    ok, p = should_tackle(s)
+    assert ok and p == pytest.approx(1 - 0.75**6)
+    # the same ball behind us: impossible
+    s = Snapshot(x=-45.0, y=0.0, ball_x=-46.5, ball_y=0.0, body=0.0, opponents=[(9, -47.0, 0.5)])
+    assert should_tackle(s) == (False, 0.0)
+    # nobody near the ball (it is ours to take): no tackle
+    s = Snapshot(x=0.0, y=0.0, ball_x=1.5, ball_y=0.0, body=0.0, opponents=[(9, 10.0, 0.0)])
+    assert should_tackle(s)[0] is False

@@ -87,7 +87,8 @@ def success_from_margin(margin: float) -> float:
     return 1.0 / (1.0 + math.exp(-z))
 
 
-def _in_their_area(x: float, y: float) -> bool:
+def in_their_area(x: float, y: float) -> bool:
+    """True inside the opponents' penalty area (where their goalie may catch)."""
     return x > HALF_L - 16.5 and -20.16 < y < 20.16
 
 
@@ -99,7 +100,7 @@ def make_reacher(p: PlayerInfo, params: BodyParams, opponent: bool) -> Reacher:
     if opponent:
         r = params.kickable_area + OPP_TACKLE_BONUS
         delay = OPP_DELAY
-        if p.goalie and _in_their_area(p.x, p.y):
+        if p.goalie and in_their_area(p.x, p.y):
             r = max(r, GOALIE_CATCH_RADIUS + OPP_TACKLE_BONUS)
             delay = GOALIE_DELAY
         r += (1.0 - min(max(p.conf, 0.0), 1.0)) * UNCERTAIN_RADIUS
@@ -149,23 +150,21 @@ class Evaluator:
         best, who = NEVER, 0
         hz = horizon
         intercept = self.intercept
-        for r in rs:
-            dx = r.x - bx
-            dy = r.y - by
+        for unum, rx, ry, sp, rad, delay, info in rs:
+            dx = rx - bx
+            dy = ry - by
             a = dx * ux + dy * uy
             h = dy * ux - dx * uy
             if h < 0.0:
                 h = -h
-            sp = r.speed
-            rad = r.radius
-            reach = sp * (hz - r.delay) + rad
+            reach = sp * (hz - delay) + rad
             if h > reach or a < -reach or a > length + reach:
                 continue
-            if intercept is not None and r.info is not None:
-                t = intercept(r.info, bx, by, v0 * ux, v0 * uy, hz)
+            if intercept is not None and info is not None:
+                t = intercept(info, bx, by, v0 * ux, v0 * uy, hz)
                 t = NEVER if t is None or t > hz else max(float(t), 1.0)
             else:
-                t0 = r.delay + (h - rad) / sp
+                t0 = delay + (h - rad) / sp
                 t = int(t0) + 1 if t0 > 1.0 else 1
                 if t > hz:
                     continue
@@ -176,17 +175,18 @@ class Evaluator:
                 while t <= hz:
                     s += vt
                     vt *= d
-                    rr = sp * (t - r.delay) + rad
+                    rr = sp * (t - delay) + rad
                     e = s - a
                     q = e * e + h2
                     if q <= rr * rr:
                         # fractional arrival: how much earlier than this cycle he would be at the ball
-                        found = t - min(1.0, (rr - math.sqrt(q)) / sp)
+                        slack = (rr - math.sqrt(q)) / sp
+                        found = t - (slack if slack < 1.0 else 1.0)
                         break
                     t += 1
                 t = found
             if t < best:
-                best, who = t, r.unum
+                best, who = t, unum
                 hz = math.ceil(t)  # another player may still beat him within the same cycle
         return best, who
 

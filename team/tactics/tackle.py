@@ -5,6 +5,7 @@ from __future__ import annotations
 import math
 
 from team.geometry import to_local
+from team.tactics.snapshot import Snapshot
 
 
 def tackle_probability(px: float, py: float, body: float, bx: float, by: float, foul: bool = False,
@@ -38,3 +39,18 @@ def danger_at(x: float, y: float) -> float:
     """0..1: how dangerous an opponent with the ball at (x, y) is (1 near our goal, 0 from 50 m away)."""
     d = math.hypot(x + 52.5, y)
     return max(0.0, min(1.0, 1.0 - (d - 10.0) / 40.0))
+
+
+def should_tackle(snap: Snapshot, kickable: float | None = None) -> tuple[bool, float]:
+    """(tackle now?, success probability) for the snapshot: an opponent has the ball within his kickable area
+    (or is nearer to it than we are) and tackle_worth_it agrees, with the danger of the ball's position."""
+    p = tackle_probability(snap.x, snap.y, snap.body, snap.ball_x, snap.ball_y)
+    if p <= 0.0:
+        return False, 0.0
+    area = snap.me_params.kickable_area if kickable is None else kickable
+    bx, by = snap.ball_x, snap.ball_y
+    mine = math.hypot(bx - snap.x, by - snap.y)
+    theirs = min((math.hypot(bx - o.x, by - o.y) for o in snap.opponents), default=math.inf)
+    controls = theirs <= area + 0.2
+    we_first = mine <= area or (mine < theirs - 1.0)
+    return tackle_worth_it(p, controls, we_first, danger_at(bx, by)), p
