@@ -52,3 +52,26 @@ def test_300_cycle_synch_match_has_a_body_command_in_99_percent_of_player_cycles
         ln for p in logs.glob("DelaunayFC*-*.log") for ln in p.read_text().splitlines() if "cpu_mean_ms" in ln
     ]
     assert len(timings) == 22
+
+
+HELIOS = Path("/opt/src/helios-base/src")
+
+
+@pytest.mark.skipif(not (HELIOS / "player" / "sample_player").exists(), reason="helios-base is not built")
+def test_a_foreign_start_command_plays_the_right_side(rcssserver: str, tmp_path: Path) -> None:
+    from team.match import run_match
+
+    fdir = formation_dir(tmp_path)
+    name = f"HB{tmp_path.name[-6:]}".replace("-", "_")[:15]  # unique, so leftovers are recognisable
+    ours = (
+        "{python} -m team start --host {host} --port {port} --team {team} --{mode} --log-dir {log_dir} "
+        f"--formation-dir {fdir}"
+    )
+    helios = f"{HELIOS}/start.sh -h {{host}} -p {{port}} -P {{olcoach_port}} -t {{team}}"
+    result = run_match(100, tmp_path / "logs", synch=True, left=ours, right=helios, right_name=name)
+    assert (result.left, result.right) == ("DelaunayFC", name)
+    assert result.rcl is not None
+    stats = body_command_stats(result.rcl, ("DelaunayFC",), last_cycle=100)
+    assert len(stats.per_player) == 11 and stats.missing_share <= 0.01
+    assert processes_mentioning(name) == []
+    assert processes_mentioning(str(tmp_path / "logs")) == []
