@@ -17,6 +17,7 @@ from team.params import PlayerType
 from team.skills.intercept import (
     NEVER,
     ball_at,
+    chase_command,
     fastest,
     intercept,
     intercept_cycle,
@@ -220,6 +221,31 @@ def test_margin_is_a_radius_change(case, margin):
     assume(n <= 40)
     opt = brute_intercept(ball, player, ph, ph.kickable + margin, horizon=n + 3)
     assert opt <= n <= opt + 2
+
+
+def parse_command(cmd: str) -> tuple:
+    """("turn", M) / ("dash", P, D) / ("kick", P, D) from a command string."""
+    name, *args = cmd.strip("()").split()
+    return (name, *map(float, args))
+
+
+@settings(max_examples=80, deadline=None)
+@given(situation())
+def test_chasing_with_chase_command_arrives_when_predicted(case):
+    """Closed loop like the player: re-plan every cycle, send the command, step the oracle."""
+    ph, ball, player = case
+    n = model_cycle(ph, ball, player)
+    assume(n <= 40)
+    s, b = player, ball
+    got = None
+    for m in range(n + 2):
+        if reached(s, b, ph.kickable):
+            got = m
+            break
+        cmd = chase_command(b[:2], b[2:], s[:2], s[2:4], s[4], ph.ptype())
+        assert cmd is not None
+        s, b = player_step(s, parse_command(cmd), ph), ball_step(b, ph)
+    assert got is not None, f"predicted {n}, not there after {n + 1}"
 
 
 def test_known_cases():

@@ -22,7 +22,7 @@ import math
 from collections.abc import Iterable, Sequence
 from typing import Any, NamedTuple
 
-from team.geometry import RAD
+from team.geometry import DEG, RAD
 
 MAX_CYCLE = 100  # search horizon (the ball has lost 99.8% of its speed by then)
 NEVER = 1000  # cycle reported when the player cannot reach the ball within the horizon
@@ -40,6 +40,7 @@ class MoveModel(NamedTuple):
     inertia: float  # inertia_moment
     max_moment: float
     radius: float  # kickable area (centre distance)
+    collide: float  # player_size + ball_size: closer than this, ball and player collide
     side_rate: float
     back_rate: float
     vstep: float  # accel / (1 - decay): bound on the growth of the dash reach per cycle
@@ -92,7 +93,7 @@ def build_move_model(ptype: Any = None, effort: float | None = None, server: Any
         u = w * decay
         coast.append(coast[-1] + pdec[-1])
         pdec.append(pdec[-1] * decay)
-    return MoveModel(a, decay, inertia, max_moment, size + ball_size + margin, side, back,
+    return MoveModel(a, decay, inertia, max_moment, size + ball_size + margin, size + ball_size, side, back,
                      a / (1.0 - decay), tuple(reach), tuple(coast), tuple(pdec))
 
 
@@ -152,6 +153,56 @@ def _dir_rate(a: float, side: float, back: float) -> float:
     return back - (back - side) * (1.0 - (a - 90.0) / 90.0)
 
 
+def _turn_capacity(speed: float, mm: MoveModel) -> list[float]:
+    """cum[t] = largest rotation (deg) of t full turns starting at `speed`, which decays meanwhile."""
+    cum = [0.0]
+    for _ in range(_MAX_TURNS):
+        cum.append(cum[-1] + mm.max_moment / (1.0 + mm.inertia * speed))
+        speed *= mm.decay
+    return cum
+
+
+def _option(ang: float, n: int, need: float, radius: float, cum: list[float],
+            mm: MoveModel) -> tuple[int, bool, float] | None:
+    """First (turns, backwards, dash rate) that covers `need` metres by cycle n; None when none does.
+
+    ``ang`` = |angle| between the body and the dash direction e; ``need`` = distance to the ball - radius.
+    """
+    reach = mm.reach
+    side = mm.side_rate
+    back = mm.back_rate
+    bang = 180.0 - ang
+    for t in range(min(_MAX_TURNS, n) + 1):
+        r = reach[n - t]
+        if r < need:
+            return None
+        turned = cum[t]
+        alpha = ang - turned
+        if alpha <= 0.0:
+            return (t, False, 1.0)  # facing the ball: dash straight ahead
+        if alpha < 0.5 and _straight_ok(alpha, need + radius, radius, r):
+            return (t, False, 1.0)  # dash 0 rounds the small offset away: exact check of that path
+        rate = _dir_rate(alpha, side, back) * _ROUND_SAFETY
+        if rate * r >= need:
+            return (t, False, rate)
+        beta = bang - turned  # turning the back towards the ball and dashing backwards
+        rate = back if beta <= 0.0 else _dir_rate(180.0 - beta, side, back) * _ROUND_SAFETY
+        if rate * r >= need:
+            return (t, True, rate)
+    return None
+
+
+def _straight_ok(alpha: float, dist: float, radius: float, r: float) -> bool:
+    """Does a straight dash of up to r metres along the body pass within radius of a point at `dist`,
+    `alpha` degrees off the body axis?"""
+    a = alpha * DEG
+    along = dist * math.cos(a)
+    lat = dist * math.sin(a)
+    if r >= along:
+        return lat <= radius
+    return (along - r) ** 2 + lat * lat <= radius * radius
+
+
 def _search(bx: float, by: float, bvx: float, bvy: float, px: float, py: float, pvx: float, pvy: float,
             body: float | None, mm: MoveModel, radius: float, bt: BallTable,
             max_cycle: int) -> int:
@@ -182,31 +233,9 @@ def _search(bx: float, by: float, bvx: float, bvy: float, px: float, py: float, 
         # Turn cost: the dash direction e points from the inertia point to the ball at cycle n.
         ang = abs((math.atan2(dy, dx) * RAD - body + 180.0) % 360.0 - 180.0)
         if cum is None:
-            cum = [0.0]
-            s = ps
-            for _ in range(_MAX_TURNS):
-                cum.append(cum[-1] + mm.max_moment / (1.0 + mm.inertia * s))
-                s *= mm.decay
-        side = mm.side_rate
-        back = mm.back_rate
-        bang = 180.0 - ang
-        for t in range(min(_MAX_TURNS, n) + 1):
-            k = n - t
-            r = reach[k]
-            if r < need:
-                break
-            turned = cum[t]
-            alpha = ang - turned
-            if alpha <= 0.0:
-                return n  # facing the ball: dash straight ahead at rate 1
-            if _dir_rate(alpha, side, back) * _ROUND_SAFETY * r >= need:
-                return n
-            beta = bang - turned  # turning the back towards the ball and dashing backwards
-            if beta <= 0.0:
-                if back * r >= need:
-                    return n
-            elif _dir_rate(180.0 - beta, side, back) * _ROUND_SAFETY * r >= need:
-                return n
+            cum = _turn_capacity(ps, mm)
+        if _option(ang, n, need, radius, cum, mm) is not None:
+            return n
         n += 1
     return NEVER
 
@@ -258,6 +287,65 @@ def intercept_cycle(
     bt = DEFAULT_BALL if ball_decay == 0.94 else ball_table(ball_decay)
     return _search(ball_pos[0], ball_pos[1], ball_vel[0], ball_vel[1], player_pos[0], player_pos[1],
                    player_vel[0], player_vel[1], body, mm, mm.radius + margin, bt, max_cycle)
+
+
+
+def _fmt(v: float) -> str:
+    """Compact number for a command: at most 2 decimals, no trailing zeros."""
+    s = f"{v:.2f}".rstrip("0").rstrip(".")
+    return "0" if s in ("-0", "") else s
+
+
+def chase_command(
+    ball_pos: Sequence[float],
+    ball_vel: Sequence[float],
+    player_pos: Sequence[float],
+    player_vel: Sequence[float],
+    body: float,
+    ptype: Any = None,
+    *,
+    margin: float = 0.0,
+    effort: float | None = None,
+    ball_decay: float = 0.94,
+    max_cycle: int = MAX_CYCLE,
+    land: float | None = None,
+) -> str | None:
+    """`(turn M)` or `(dash P D)` along the model's fastest way to the ball; None when it is within reach now
+    (kick instead) or unreachable.
+
+    The dash aims from the inertia point at the ball's position at the intercept cycle, with the power scaled
+    so that the player would stop ``land`` metres short of it (default: halfway between the collision circle
+    and the reach radius), which avoids running into the ball. Re-plan every cycle.
+    """
+    mm = ptype if isinstance(ptype, MoveModel) else move_model(ptype, effort)
+    bt = DEFAULT_BALL if ball_decay == 0.94 else ball_table(ball_decay)
+    radius = mm.radius + margin
+    bx, by, bvx, bvy = ball_pos[0], ball_pos[1], ball_vel[0], ball_vel[1]
+    px, py, pvx, pvy = player_pos[0], player_pos[1], player_vel[0], player_vel[1]
+    n = _search(bx, by, bvx, bvy, px, py, pvx, pvy, body, mm, radius, bt, max_cycle)
+    if n == 0 or n >= NEVER:
+        return None
+    f, c = bt.path[n], mm.coast[n]
+    dx = bx + bvx * f - px - pvx * c
+    dy = by + bvy * f - py - pvy * c
+    dist = math.sqrt(dx * dx + dy * dy)
+    rel = ((math.atan2(dy, dx) * RAD - body + 180.0) % 360.0 - 180.0) if dist > 0.0 else 0.0
+    ps = math.sqrt(pvx * pvx + pvy * pvy)
+    opt = _option(abs(rel), n, dist - radius, radius, _turn_capacity(ps, mm), mm) if dist > radius else None
+    if opt is not None and opt[0] > 0:
+        diff = rel + 180.0 if opt[1] else rel
+        diff = (diff + 180.0) % 360.0 - 180.0
+        moment = max(-mm.max_moment, min(mm.max_moment, diff * (1.0 + mm.inertia * ps)))
+        return f"(turn {_fmt(moment)})"
+    if land is None:
+        land = 0.5 * (radius + mm.collide)
+    theta = float(round(rel))
+    reach = _dir_rate(abs(theta), mm.side_rate, mm.back_rate) * mm.reach[n]
+    along = dist - land
+    if along <= 0.0 or reach <= 0.0:
+        return f"(dash 0 {_fmt(theta)})"
+    power = 100.0 * min(1.0, along / reach)
+    return f"(dash {_fmt(power)} {_fmt(theta)})"
 
 
 def fastest(
