@@ -168,3 +168,36 @@ def test_bad_snapshot_input_is_a_clear_error():
         Snapshot(x=0.0, y=0.0, ball_x=float("nan"), ball_y=0.0)
     with pytest.raises(ValueError, match="player entry"):
         Snapshot(x=0.0, y=0.0, ball_x=0.0, ball_y=0.0, teammates=[(1, 2.0)])
+
+
+def test_our_restarts_forbid_dribble_and_hold_and_indirect_kicks_do_not_shoot():
+    mates = [(9, 30.0, 10.0), (7, 20.0, -10.0)]
+    opps = [PlayerInfo(1, 51.0, 0.0, goalie=GOALIE), (2, 45.0, 5.0), (3, 40.0, -5.0)]
+    for mode in ("free_kick_our", "kick_in_our", "corner_kick_our", "indirect_free_kick_our"):
+        kinds = {a.kind for a in rank_actions(snap((38.0, 0.0), mates=mates, opps=opps, play_mode=mode))}
+        assert "dribble" not in kinds and "hold" not in kinds, mode
+        assert ("shoot" in kinds) == (mode != "indirect_free_kick_our"), mode
+    kinds = {a.kind for a in rank_actions(snap((38.0, 0.0), mates=mates, opps=opps))}
+    assert {"dribble", "hold", "shoot"} <= kinds
+
+
+def test_goal_kick_never_aims_inside_our_penalty_area():
+    mates = [(2, -45.0, 12.0), (6, -30.0, 5.0)]
+    s = Snapshot(x=-47.5, y=9.16, ball_x=-47.0, ball_y=9.16, body=0.0, unum=1, teammates=mates,
+                 opponents=[(9, -20.0, 0.0)], play_mode="goal_kick_our")
+    acts = rank_actions(s)
+    assert acts and all(not (a.target[0] < -36.0 and abs(a.target[1]) < 20.16) for a in acts)
+    def inside(p):
+        return p[0] < -36.0 and abs(p[1]) < 20.16
+
+    assert all(not inside(a.receive_at) for a in acts if a.receive_cycle < 10_000)
+    assert any(a.receiver == 6 for a in acts)
+
+
+def test_anonymous_teammates_are_evaluated_separately():
+    # Two team-mates without uniform numbers: the one up the pitch is open, the other is marked tightly.
+    mates = [(0, 10.0, -5.0), (0, -5.0, 20.0)]
+    opps = [*DEEP_DEFENCE, (5, -5.0, 18.5), (6, -6.0, 19.0)]
+    a = decide_with_ball(snap((-10.0, 0.0), mates=mates, opps=opps))
+    assert a.kind in ("pass", "through") and a.target[0] > 5.0
+    assert a.receive_cycle < 30 and math.hypot(a.receive_at[0] - 10.0, a.receive_at[1] + 5.0) < 6.0

@@ -112,8 +112,12 @@ def test_kick_accel_doc_example():
 def test_max_speed_along_is_on_the_accel_circle(ang, a, bvx, bvy):
     ux, uy = math.cos(math.radians(ang)), math.sin(math.radians(ang))
     s = max_speed_along(ux, uy, a, bvx, bvy)
-    # brute force over speeds: the largest s in [0, 3] with |s u - v| <= a (reachable in one kick)
-    ok = [i / 1000 for i in range(3001) if math.hypot(i / 1000 * ux - bvx, i / 1000 * uy - bvy) <= a + 1e-6]
-    assert s == pytest.approx(max(ok) if ok else 0.0, abs=2e-3)
-    if ok:
+    # brute force over speeds: the largest s in [0, 3] with |s u - v| <= a (reachable in one kick); near
+    # tangency the answer jumps, so bracket it between the brute force for a slightly smaller and larger a
+    def brute(acc):
+        ok = [i / 1000 for i in range(3001) if math.hypot(i / 1000 * ux - bvx, i / 1000 * uy - bvy) <= acc]
+        return max(ok) if ok else 0.0
+
+    assert brute(a - 1e-6) - 2e-3 <= s <= brute(a + 1e-6) + 2e-3
+    if s > 0.0:
         assert math.hypot(s * ux - bvx, s * uy - bvy) <= a + 1e-9

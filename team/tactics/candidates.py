@@ -29,7 +29,8 @@ CLEAR_TARGETS_Y = (-28.0, -14.0, 0.0, 14.0, 28.0)
 
 
 class Candidate(NamedTuple):
-    """One possible kick: kind, intended end point, first speed and unit direction, receiver unum (0 none)."""
+    """One possible kick: kind, intended end point, first speed and unit direction, receiver unum (0 none) and
+    index in snap.teammates (-1 none)."""
 
     kind: str
     tx: float
@@ -38,6 +39,7 @@ class Candidate(NamedTuple):
     ux: float
     uy: float
     receiver: int
+    mate: int = -1
 
 
 def kick_accel(snap: Snapshot) -> float:
@@ -68,7 +70,7 @@ def pass_speed(dist: float, decay: float) -> float:
 
 
 def _kick(kind: str, snap: Snapshot, tx: float, ty: float, want: float, accel: float, receiver: int,
-          out: list[Candidate], need_reach: bool = True) -> None:
+          out: list[Candidate], need_reach: bool = True, mate: int = -1) -> None:
     """Append a candidate kicking towards (tx, ty) at speed `want`, capped by one-kick capacity."""
     bx, by = snap.ball_x, snap.ball_y
     dx, dy = tx - bx, ty - by
@@ -81,40 +83,48 @@ def _kick(kind: str, snap: Snapshot, tx: float, ty: float, want: float, accel: f
     decay = snap.me_params.ball_decay
     if v0 < 0.3 or (need_reach and v0 / (1.0 - decay) < dist + 0.3):
         return
-    out.append(Candidate(kind, tx, ty, v0, ux, uy, receiver))
+    out.append(Candidate(kind, tx, ty, v0, ux, uy, receiver, mate))
 
 
 def _inside(x: float, y: float, margin: float = 1.0) -> bool:
     return -HALF_L + margin < x < HALF_L - margin and -HALF_W + margin < y < HALF_W - margin
 
 
+def set_piece_rules(play_mode: str) -> tuple[bool, bool]:
+    """(may dribble, may shoot) in a play mode: our restarts forbid touching the ball twice (free kick
+    fault), an indirect free kick cannot score directly."""
+    ours = play_mode.endswith("_our") and not play_mode.startswith("penalty")
+    return (not ours, not play_mode.startswith("indirect_free_kick"))
+
+
 def generate(snap: Snapshot) -> list[Candidate]:
-    """All candidate kicks for the ball holder (dribbles and hold are always present)."""
+    """All candidate kicks for the ball holder; dribbles only where the play mode allows a second touch."""
     out: list[Candidate] = []
+    may_dribble, may_shoot = set_piece_rules(snap.play_mode)
     accel = kick_accel(snap)
     decay = snap.me_params.ball_decay
     bx, by = snap.ball_x, snap.ball_y
     line = snap.offside_line if snap.offside_line is not None else HALF_L
     check_offside = offside_applies(snap.play_mode)
     forwards = []
-    for t in snap.teammates:
+    for i, t in enumerate(snap.teammates):
         if t.conf < 0.2 or (check_offside and t.x > line):
             continue
         px, py = t.x + 2.0 * t.vx, t.y + 2.0 * t.vy
         d = math.hypot(px - bx, py - by)
         if PASS_MIN <= d <= PASS_MAX and _inside(px, py, 0.5):
-            _kick("pass", snap, px, py, pass_speed(d, decay), accel, t.unum, out)
+            _kick("pass", snap, px, py, pass_speed(d, decay), accel, t.unum, out, mate=i)
             gx, gy = HALF_L - px, -py
             g = math.hypot(gx, gy)
             if g > 6.0:
                 lx, ly = px + 2.5 * gx / g, py + 2.5 * gy / g
                 dl = math.hypot(lx - bx, ly - by)
                 if dl <= PASS_MAX:
-                    _kick("pass", snap, lx, ly, pass_speed(dl, decay), accel, t.unum, out)
+                    _kick("pass", snap, lx, ly, pass_speed(dl, decay), accel, t.unum, out, mate=i)
         if t.x > bx - 3.0 and t.x < HALF_L - 10.0:
-            forwards.append(t)
-    forwards.sort(key=lambda t: -t.x)
-    for t in forwards[:MAX_THROUGH_RECEIVERS]:
+            forwards.append((i, t))
+    forwards.sort(key=lambda it: -it[1].x)
+    for i, t in forwards[:MAX_THROUGH_RECEIVERS]:
         speed = top_speed(snap.params_of(t.ptype))
         for ahead in THROUGH_AHEAD:
             tx = min(t.x + ahead, HALF_L - 4.0)
@@ -128,19 +138,21 @@ def generate(snap: Snapshot) -> list[Candidate]:
             arrive = MATE_DELAY + run / speed
             v0 = d * (1.0 - decay) / (1.0 - decay**arrive)
             v0 = max(v0, d * (1.0 - decay) + 0.4)
-            _kick("through", snap, tx, ty, v0, accel, t.unum, out)
-    for ang in DRIBBLE_DIRS:
+            _kick("through", snap, tx, ty, v0, accel, t.unum, out, mate=i)
+    for ang in DRIBBLE_DIRS if may_dribble else ():
         ux, uy = math.cos(ang * DEG), math.sin(ang * DEG)
         v0 = min(DRIBBLE_SPEED, max_speed_along(ux, uy, accel, snap.ball_vx, snap.ball_vy))
         run = v0 * (1.0 - decay**DRIBBLE_CYCLES) / (1.0 - decay)
         ex, ey = bx + ux * run, by + uy * run
         if v0 >= 0.3 and _inside(ex, ey, 0.5):
             out.append(Candidate("dribble", ex, ey, v0, ux, uy, snap.unum))
-    if math.hypot(HALF_L - bx, by) <= SHOT_RANGE:
+    if may_shoot and math.hypot(HALF_L - bx, by) <= SHOT_RANGE:
         for gy in SHOT_POINTS:
             _kick("shoot", snap, HALF_L, gy, BALL_SPEED_MAX, accel, 0, out)
     if bx < 10.0:
         tx = min(bx + 35.0, 40.0)
         for ty in CLEAR_TARGETS_Y:
             _kick("clear", snap, tx, ty, BALL_SPEED_MAX, accel, 0, out, need_reach=False)
+    if snap.play_mode.startswith("goal_kick"):  # the ball must leave our penalty area
+        out = [c for c in out if not (c.tx < -HALF_L + 16.5 and abs(c.ty) < 20.16)]
     return out

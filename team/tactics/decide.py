@@ -8,13 +8,16 @@ beat a risky short pass deep in our half, and an open forward pass beat a safe s
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
-from team.tactics.candidates import Candidate, generate
+from team.geometry import RAD
+from team.tactics.candidates import Candidate, generate, set_piece_rules
 from team.tactics.evaluate import (
     HALF_L,
     NEVER,
     Evaluator,
     InterceptFn,
+    Reacher,
     cycles_to_travel,
     exit_distance,
     self_reacher,
@@ -30,8 +33,26 @@ LOSS_WEIGHT = 0.6
 GOAL_GAIN = 1.0
 DRIBBLE_FACTOR = 0.95  # a dribble gains less than the same point reached by a pass (slower, riskier later)
 HOLD_FACTOR = 0.9
-OPP_LOOKAHEAD = 4  # cycles after the receiver's reach that still matter for the margin
+OPP_LOOKAHEAD = 4  # cycles after the receiver's take that still matter for the margin
 CLEAR_HORIZON = 30
+DRIBBLE_HORIZON = 20
+PASS_EXTRA = 6  # cycles beyond the ball's arrival at the target still checked
+
+
+class Outcome(NamedTuple):
+    """Evaluation of one candidate: success, score, where/when we expect to own the ball, who decides it."""
+
+    success: float
+    score: float
+    at: tuple[float, float]
+    cycle: float
+    who_recv: int
+    who_opp: int
+    t_opp: float
+
+
+def _in_our_area(x: float, y: float) -> bool:
+    return x < -HALF_L + 16.5 and -20.16 < y < 20.16
 
 
 def _loss(x: float, y: float) -> float:
@@ -47,34 +68,30 @@ def _horizon_to_exit(ev: Evaluator, c: Candidate, bx: float, by: float, cap: int
     return max(1, min(cap, int(math.log(q) / math.log(ev.decay))))
 
 
-def _eval_kick(ev: Evaluator, snap: Snapshot, c: Candidate, mates_by_unum: dict,
-               onside: list) -> tuple[float, float, str]:
-    """(success, score, reason) of one candidate."""
+def _eval_shot(ev: Evaluator, snap: Snapshot, c: Candidate) -> Outcome:
+    p, t_line, who = shot_success(ev, snap.ball_x, snap.ball_y, c.ty, c.speed)
+    return Outcome(p, p * GOAL_GAIN + (1.0 - p) * _loss(c.tx, c.ty), (c.tx, c.ty), t_line, 0, who, NEVER)
+
+
+def _eval_kick(ev: Evaluator, snap: Snapshot, c: Candidate, onside: list[Reacher]) -> Outcome:
+    """Pass, through pass, dribble or clear: who reaches the rolling ball first, and what that is worth."""
     bx, by = snap.ball_x, snap.ball_y
-    if c.kind == "shoot":
-        p, t_line, who = shot_success(ev, bx, by, c.ty, c.speed)
-        why = f"shot y={c.ty:.1f} line in {t_line} blk {who}"
-        return p, p * GOAL_GAIN + (1.0 - p) * _loss(c.tx, c.ty), why
     if c.kind == "clear":
         recv = onside
         horizon = _horizon_to_exit(ev, c, bx, by, CLEAR_HORIZON)
     elif c.kind == "dribble":
-        recv = [self_reacher(snap, math.atan2(c.uy, c.ux) * 57.29577951308232)]
-        horizon = 20
+        recv = [self_reacher(snap, math.atan2(c.uy, c.ux) * RAD)]
+        horizon = DRIBBLE_HORIZON
     else:
-        r = mates_by_unum.get(c.receiver)
-        if r is None:
-            return 0.0, -1.0, "no receiver"
-        recv = [r]
-        dist = math.hypot(c.tx - bx, c.ty - by)
-        t_arr = math.log(max(1e-9, 1.0 - dist * (1.0 - ev.decay) / c.speed)) / math.log(ev.decay)
-        horizon = _horizon_to_exit(ev, c, bx, by, int(t_arr) + 6)
+        recv = [ev.mates[c.mate]]
+        t_arr = cycles_to_travel(math.hypot(c.tx - bx, c.ty - by), c.speed, ev.decay)
+        horizon = _horizon_to_exit(ev, c, bx, by, int(min(t_arr, 60.0)) + PASS_EXTRA)
     t_recv, who_recv = ev.first_of(recv, bx, by, c.ux, c.uy, c.speed, horizon)
     if t_recv >= NEVER:
         t_opp, who_opp = ev.first_of(ev.opps, bx, by, c.ux, c.uy, c.speed, horizon)
-        lx, ly = ev.ball_at(bx, by, c.ux, c.uy, c.speed, t_opp if t_opp < NEVER else horizon)
-        return 0.0, _loss(lx, ly), f"{c.kind} unreachable for the receiver, opp {who_opp}@{t_opp:.1f}"
-    # The receiver takes the ball at the first reach, or lets it run to the target when he gets there in time.
+        lost = ev.ball_at(bx, by, c.ux, c.uy, c.speed, t_opp if t_opp < NEVER else horizon)
+        return Outcome(0.0, _loss(*lost), lost, NEVER, 0, who_opp, t_opp)
+    # The receiver takes the ball at his first reach, or lets it run to the target when he gets there in time.
     takes = [t_recv]
     if c.kind != "clear":
         r = recv[0]
@@ -88,62 +105,88 @@ def _eval_kick(ev: Evaluator, snap: Snapshot, c: Candidate, mates_by_unum: dict,
     if c.kind in ("pass", "through") and recv[0].info is not None:
         conf = 0.4 + 0.6 * min(max(recv[0].info.conf, 0.0), 1.0)
     factor = DRIBBLE_FACTOR if c.kind == "dribble" else 1.0
-    lx, ly = ev.ball_at(bx, by, c.ux, c.uy, c.speed, t_opp if t_opp < NEVER else lim)
-    loss = _loss(lx, ly)
-    p = score = -math.inf
-    t_take = t_recv
+    loss = _loss(*ev.ball_at(bx, by, c.ux, c.uy, c.speed, t_opp if t_opp < NEVER else lim))
+    best = None
     for tk in takes:
         margin = lim + 3 - tk if t_opp >= NEVER else t_opp - tk
         pk = success_from_margin(margin) * conf
-        gx, gy = ev.ball_at(bx, by, c.ux, c.uy, c.speed, tk)
-        sk = pk * field_value(gx, gy) * factor + (1.0 - pk) * loss
-        if sk > score:
-            p, score, t_take = pk, sk, tk
-    return p, score, f"{c.kind} recv {who_recv}@{t_recv:.1f} take@{t_take:.1f} opp {who_opp}@{t_opp:.1f}"
+        at = ev.ball_at(bx, by, c.ux, c.uy, c.speed, tk)
+        sk = pk * field_value(at[0], at[1]) * factor + (1.0 - pk) * loss
+        if best is None or sk > best.score:
+            best = Outcome(pk, sk, at, tk, who_recv, who_opp, t_opp)
+    assert best is not None
+    return best
 
 
-def _eval_hold(ev: Evaluator, snap: Snapshot) -> tuple[float, float, str]:
+def _eval_hold(ev: Evaluator, snap: Snapshot) -> Outcome:
     """Keeping the ball where it is: the nearest opponent's reach time against the two cycles we need."""
     bx, by = snap.ball_x, snap.ball_y
-    best = math.inf
+    best, who = math.inf, 0
     for r in ev.opps:
         t = r.delay + max(0.0, math.hypot(r.x - bx, r.y - by) - r.radius) / r.speed
-        best = min(best, t)
+        if t < best:
+            best, who = t, r.unum
     p = 1.0 if math.isinf(best) else success_from_margin(best - 2.0)
     score = p * field_value(bx, by) * HOLD_FACTOR + (1.0 - p) * _loss(bx, by)
-    return p, score, f"hold nearest opp in {best:.1f}"
+    return Outcome(p, score, (bx, by), 0.0, snap.unum, who, best if best < NEVER else NEVER)
 
 
-def rank_actions(snap: Snapshot, intercept: InterceptFn | None = None) -> list[Action]:
-    """Every evaluated action, best first."""
-    return sorted(_evaluate_all(snap, intercept), key=lambda a: -a.score)
+def _reason(kind: str, o: Outcome) -> str:
+    """Short human-readable account of an outcome (built only for returned actions)."""
+    opp = f"opp {o.who_opp}@{o.t_opp:.1f}" if o.t_opp < NEVER else "no opp"
+    if kind == "shoot":
+        blk = f"first blocker {o.who_opp}" if o.who_opp else "nobody can block"
+        return f"shot crosses the line in {o.cycle:.0f}, {blk}"
+    if kind == "hold":
+        return f"hold: nearest opp {o.who_opp} in {o.t_opp:.1f}"
+    if o.cycle >= NEVER:
+        return f"{kind}: nobody of ours reaches it, {opp}"
+    return f"{kind}: {o.who_recv} takes it @{o.cycle:.1f}, {opp}"
 
 
-def _action(c: Candidate, p: float, s: float, why: str) -> Action:
-    return Action(c.kind, (c.tx, c.ty), c.speed, math.atan2(c.uy, c.ux) * 57.29577951308232, c.receiver,
-                  p, s, why)
+def _action(snap: Snapshot, c: Candidate | None, o: Outcome) -> Action:
+    if c is None:
+        return Action("hold", (snap.ball_x, snap.ball_y), 0.0, snap.body, 0, o.success, o.score,
+                      _reason("hold", o), o.at, o.cycle)
+    return Action(c.kind, (c.tx, c.ty), c.speed, math.atan2(c.uy, c.ux) * RAD, c.receiver, o.success, o.score,
+                  _reason(c.kind, o), o.at, o.cycle)
 
 
-def _evaluate_all(snap: Snapshot, intercept: InterceptFn | None) -> list[Action]:
+def _evaluate_all(snap: Snapshot, intercept: InterceptFn | None) -> list[tuple[Candidate | None, Outcome]]:
     ev = Evaluator(snap, intercept)
-    mates = {r.unum: r for r in ev.mates}
     line = snap.offside_line if snap.offside_line is not None else HALF_L
     check = offside_applies(snap.play_mode)
     onside = [r for r in ev.mates if not (check and r.info is not None and r.info.x > line)]
-    out = []
+    out: list[tuple[Candidate | None, Outcome]] = []
+    goal_kick = snap.play_mode.startswith("goal_kick")
     for c in generate(snap):
-        p, s, why = _eval_kick(ev, snap, c, mates, onside)
-        out.append(_action(c, p, s, why))
-    p, s, why = _eval_hold(ev, snap)
-    out.append(Action("hold", (snap.ball_x, snap.ball_y), 0.0, snap.body, 0, p, s, why))
+        o = _eval_shot(ev, snap, c) if c.kind == "shoot" else _eval_kick(ev, snap, c, onside)
+        if goal_kick and o.cycle < NEVER and _in_our_area(*o.at):
+            continue  # the ball must leave our penalty area before anyone touches it
+        out.append((c, o))
+    if set_piece_rules(snap.play_mode)[0]:
+        out.append((None, _eval_hold(ev, snap)))
     return out
 
 
+def rank_actions(snap: Snapshot, intercept: InterceptFn | None = None) -> list[Action]:
+    """Every evaluated action, best first (for inspection and tests)."""
+    pairs = sorted(_evaluate_all(snap, intercept), key=lambda co: -co[1].score)
+    return [_action(snap, c, o) for c, o in pairs]
+
+
 def decide_with_ball(snap: Snapshot, intercept: InterceptFn | None = None) -> Action:
-    """The best with-ball action for the snapshot (we are assumed to be able to kick the ball)."""
+    """The best with-ball action for the snapshot (we are assumed to be able to kick the ball).
+
+    `intercept` replaces the built-in reach model (e.g. team.tactics.reach.skill_intercept(snap)). In our
+    restarts (free kick, kick-in, corner, goal kick, kick-off) there is no dribble and no hold; when no
+    kick is possible at all there, a hold action is returned with score -1.
+    """
     best = None
-    for a in _evaluate_all(snap, intercept):
-        if best is None or a.score > best.score:
-            best = a
-    assert best is not None  # hold is always there
-    return best
+    for c, o in _evaluate_all(snap, intercept):
+        if best is None or o.score > best[1].score:
+            best = (c, o)
+    if best is None:
+        return Action("hold", (snap.ball_x, snap.ball_y), 0.0, snap.body, 0, 0.0, -1.0,
+                      "no legal kick found", (snap.ball_x, snap.ball_y), 0.0)
+    return _action(snap, best[0], best[1])

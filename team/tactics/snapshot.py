@@ -98,9 +98,12 @@ class Snapshot:
 class Action:
     """A with-ball decision. kind: "pass" | "through" | "dribble" | "shoot" | "clear" | "hold".
 
-    target = where the ball should go (the receive point, goal point, dribble catch point); speed = first ball
-    speed (m/cycle) right after the kick, along `direction` (deg, our frame); receiver = teammate unum (0 if
-    none); success = estimated probability; score = success * value (what decide maximises).
+    target = where the kick aims (receive point, point in space, goal point, dribble point); speed = first
+    ball speed (m/cycle) right after the kick, along `direction` (deg, our frame): what kick.plan_kick takes;
+    receiver = teammate unum (0 if none or unknown); success = estimated probability that we keep the ball
+    (score the goal); score = success * gain + (1 - success) * loss (what decide maximises); receive_at /
+    receive_cycle = where and when (cycles from now) we expect to own the ball (the goal point and the
+    line-crossing cycle for shots; NEVER = 10000 when nobody of ours gets it).
     """
 
     kind: str
@@ -111,6 +114,8 @@ class Action:
     success: float = 0.0
     score: float = 0.0
     reason: str = ""
+    receive_at: tuple[float, float] = (0.0, 0.0)
+    receive_cycle: float = 0.0
 
 
 def _conf_of(track: Any) -> float:
