@@ -224,18 +224,25 @@ class _Terminated(Exception):
 
 @contextlib.contextmanager
 def _sigterm_as_exception() -> Iterator[None]:
-    def handler(signum: int, frame: object) -> None:
+    """SIGTERM -> _Terminated and SIGINT -> KeyboardInterrupt (even if SIGINT was ignored at start-up)."""
+
+    def on_term(signum: int, frame: object) -> None:
         raise _Terminated()
 
+    def on_int(signum: int, frame: object) -> None:
+        raise KeyboardInterrupt
+
     try:
-        old = signal.signal(signal.SIGTERM, handler)
+        old = {signal.SIGTERM: signal.signal(signal.SIGTERM, on_term),
+               signal.SIGINT: signal.signal(signal.SIGINT, on_int)}  # fmt: skip
     except ValueError:  # not in the main thread
         yield
         return
     try:
         yield
     finally:
-        signal.signal(signal.SIGTERM, old)
+        for sig, handler in old.items():
+            signal.signal(sig, handler)
 
 
 @dataclass

@@ -435,6 +435,7 @@ def main(argv: list[str] | None = None) -> int:
     """Entry point: one line on stderr and status 2 for every expected failure, never a traceback."""
     args = build_parser().parse_args(argv)
     signal.signal(signal.SIGTERM, _interrupt)
+    signal.signal(signal.SIGINT, _interrupt)  # also when started in the background with SIGINT ignored
     try:
         return run_player(args)
     except (ConfigError, PlayerExit) as exc:

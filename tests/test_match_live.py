@@ -3,8 +3,10 @@
 from __future__ import annotations
 
 import re
+import signal
 import subprocess
 import sys
+import time
 from pathlib import Path
 
 import pytest
@@ -75,3 +77,33 @@ def test_a_foreign_start_command_plays_the_right_side(rcssserver: str, tmp_path:
     assert len(stats.per_player) == 11 and stats.missing_share <= 0.01
     assert processes_mentioning(name) == []
     assert processes_mentioning(str(tmp_path / "logs")) == []
+
+
+@pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM])
+def test_interrupting_the_runner_stops_every_process(rcssserver: str, tmp_path: Path, sig: int) -> None:
+    fdir = formation_dir(tmp_path)
+    logs = tmp_path / "logs"
+    start = (
+        "{python} -m team start --host {host} --port {port} --team {team} --{mode} --log-dir {log_dir} "
+        f"--formation-dir {fdir}"
+    )
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "team.match", "--cycles", "3000", "--realtime", "--log-dir", str(logs),
+         "--left", start, "--right", start],
+        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+    )  # fmt: skip
+    try:
+        deadline = time.monotonic() + 60
+        out = logs / "rcssserver.out"
+        while time.monotonic() < deadline:  # interrupt once the left team is partly in
+            if out.exists() and "player (DelaunayFC 3) connected" in out.read_text():
+                break
+            time.sleep(0.1)
+        proc.send_signal(sig)
+        _, err = proc.communicate(timeout=60)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+    assert proc.returncode == 130 and "interrupted" in err
+    assert processes_mentioning(str(logs)) == []
+    assert list(logs.glob("*.rcl"))  # the server closed its logs
