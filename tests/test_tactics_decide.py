@@ -5,10 +5,13 @@ from __future__ import annotations
 import math
 
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 from test_tactics_evaluate import brute_first
 
 from team.tactics import Action, PlayerInfo, Snapshot, decide_with_ball, rank_actions
 from team.tactics.evaluate import Reacher
+from team.tactics.offside import offside_applies
 from team.tactics.reach import skill_intercept
 from team.tactics.shoot import best_shot, on_target_probability
 
@@ -201,3 +204,35 @@ def test_anonymous_teammates_are_evaluated_separately():
     a = decide_with_ball(snap((-10.0, 0.0), mates=mates, opps=opps))
     assert a.kind in ("pass", "through") and a.target[0] > 5.0
     assert a.receive_cycle < 30 and math.hypot(a.receive_at[0] - 10.0, a.receive_at[1] + 5.0) < 6.0
+
+
+player = st.tuples(st.integers(0, 11), st.floats(-52, 52), st.floats(-33.5, 33.5), st.floats(0, 1))
+
+
+@settings(max_examples=150, deadline=None)
+@given(me=st.tuples(st.floats(-50, 50), st.floats(-32, 32)), bang=st.floats(-180, 180),
+       body=st.floats(-180, 180), mates=st.lists(player, max_size=10), opps=st.lists(player, max_size=11),
+       mode=st.sampled_from(["play_on", "free_kick_our", "kick_in_our", "goal_kick_our", "corner_kick_our"]))
+def test_any_situation_gives_a_consistent_legal_action(me, bang, body, mates, opps, mode):
+    bx = me[0] + 0.7 * math.cos(math.radians(bang))
+    by = me[1] + 0.7 * math.sin(math.radians(bang))
+    s = Snapshot(x=me[0], y=me[1], ball_x=bx, ball_y=by, body=body, teammates=mates, opponents=opps,
+                 play_mode=mode)
+    a = decide_with_ball(s)
+    assert a.kind in ("pass", "through", "dribble", "shoot", "clear", "hold")
+    assert 0.0 <= a.success <= 1.0 and -1.0 <= a.score <= 1.0
+    if a.kind == "hold":
+        return
+    assert 0.0 < a.speed <= 3.0
+    # the kick direction points at the target
+    aim = math.degrees(math.atan2(a.target[1] - by, a.target[0] - bx))
+    assert a.direction == pytest.approx(aim, abs=1e-6)
+    if a.kind == "shoot":
+        assert a.target[0] == 52.5 and abs(a.target[1]) < 7.01
+    else:
+        assert abs(a.target[0]) <= 52.5 and abs(a.target[1]) <= 34.0
+    same = [t for t in mates if t[0] == a.receiver]
+    if a.kind in ("pass", "through") and offside_applies(mode) and a.receiver and len(same) == 1:
+        assert same[0][1] <= s.offside_line  # never a pass to a receiver in an offside position
+    if mode != "play_on":
+        assert a.kind != "dribble"
