@@ -26,6 +26,7 @@ timing_log = logging.getLogger("team.player.timing")  # INFO even when the root 
 timing_log.setLevel(logging.INFO)
 
 SEE_WAIT = 0.004  # seconds to wait after sense_body for a due see (same-millisecond in v18+ synch-see)
+GAME_OVER_SILENCE = 1.0  # seconds of silence after time_over that end the player early
 VIEW_PERIODS = {"narrow": 1, "normal": 2, "wide": 3}
 
 
@@ -270,8 +271,11 @@ class PlayerLoop:
             text = self._recv(0.2)
             now = time.monotonic()
             if text is None:
-                if now - last_msg > self.server_timeout:
+                silent = now - last_msg
+                if silent > self.server_timeout:
                     raise PlayerExit(f"server silent for {self.server_timeout:g} s: exiting", status=0)
+                if silent > GAME_OVER_SILENCE and self.world.play_mode == "time_over":
+                    raise PlayerExit("game over and the server went quiet: exiting", status=0)
                 continue
             last_msg = now
             kind = self.handle(text)
@@ -410,7 +414,7 @@ def run_player(args: argparse.Namespace) -> int:
         loop.run()
     except PlayerExit as exc:
         log.info("%s", exc)
-        if exc.status:
+        if exc.status or not args.connect_on_stdin:  # under the launcher, it reports the team's end
             print(f"player {team}-{unum}: {exc}", file=sys.stderr)
         status = exc.status
     except KeyboardInterrupt:

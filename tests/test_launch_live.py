@@ -106,9 +106,11 @@ def test_players_reach_their_formation_targets_for_a_static_ball(rcssserver: str
     fdir = formation_dir(tmp_path)
     start = (
         "{python} -m team start --host {host} --port {port} --team {team} --synch --log-dir {log_dir} "
-        f"--formation-dir {fdir}"
+        f"--formation-dir {fdir} --belief-dir {tmp_path / 'belief'}"
     )
     result = run_match(120, tmp_path / "match", synch=True, left=start, right=start)
+    beliefs = sorted((tmp_path / "belief").glob("belief-*.csv"))
+    assert len(beliefs) == 22 and all(len(p.read_text().splitlines()) > 120 for p in beliefs)
     normal = formations.load(str(fdir / "normal.yaml"))
     frame = None
     for f in read_rcg(result.rcg):
