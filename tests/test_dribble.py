@@ -93,6 +93,7 @@ def test_kick_speed_is_near_the_largest_regainable(case):
     v = _polar(faster, direction)
     b1 = (ball[0] + v[0], ball[1] + v[1], v[0] * PH.ball_decay, v[1] * PH.ball_decay)
     p1 = player_step(player, None, PH)
+    assume(math.hypot(b1[0] - p1[0], b1[1] - p1[1]) > COLLIDE + 0.05)  # that kick would hit the body
     opt = brute_intercept(b1, p1, PH, PH.kickable + SELF_MARGIN, horizon=cycles + 2)
     assert 1 + opt >= cycles - 1, f"speed {faster:.2f} regained after {1 + opt}, plan took {s:.2f}"
 

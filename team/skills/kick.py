@@ -29,8 +29,8 @@ BALL_ACCEL_MAX = 2.7
 BALL_SPEED_MAX = 3.0
 SAFETY = 0.08  # intermediate balls keep this distance from the collision circle and the kickable-area edge
 _EPS = 1e-9
-_RINGS = 6
-_SECTORS = 36
+_RINGS, _SECTORS = 6, 36  # grid of the 2-kick search (216 points)
+_RINGS3, _SECTORS3 = 3, 18  # coarser grid for the 3-kick pair search (54 x 54 pairs at most)
 
 
 class KickParams(NamedTuple):
@@ -200,19 +200,19 @@ class _Grid(NamedTuple):
     amax: np.ndarray  # largest accel a kick from this point can give
 
 
-_grid_cache: dict[tuple[KickParams, float], _Grid] = {}
+_grid_cache: dict[tuple[KickParams, float, int, int], _Grid] = {}
 
 
-def _grid(kp: KickParams, safety: float) -> _Grid:
+def _grid(kp: KickParams, safety: float, n_rings: int = _RINGS, n_sectors: int = _SECTORS) -> _Grid:
     """Candidate intermediate ball positions (body frame) with their maximal kick accel."""
-    key = (kp, safety)
+    key = (kp, safety, n_rings, n_sectors)
     g = _grid_cache.get(key)
     if g is not None:
         return g
     lo = kp.collide_dist + safety
     hi = kp.kickable_area - safety
-    rings = np.linspace(lo, hi, _RINGS) if hi > lo else np.array([0.5 * (lo + hi)])
-    angs = np.arange(_SECTORS) * (360.0 / _SECTORS) - 180.0 + 180.0 / _SECTORS
+    rings = np.linspace(lo, hi, n_rings) if hi > lo else np.array([0.5 * (lo + hi)])
+    angs = np.arange(n_sectors) * (360.0 / n_sectors) - 180.0 + 180.0 / n_sectors
     rad, ang = (a.ravel() for a in np.meshgrid(rings, angs, indexing="ij"))
     gap = rad - kp.collide_dist
     rate = kp.kick_power_rate * (1.0 - 0.25 * np.abs(ang) / 180.0 - 0.25 * gap / kp.kickable_margin)
@@ -222,6 +222,15 @@ def _grid(kp: KickParams, safety: float) -> _Grid:
         _grid_cache.clear()
     _grid_cache[key] = g
     return g
+
+
+def _team_grid(kp: KickParams, safety: float, n_rings: int, n_sectors: int, c: float,
+               s: float) -> tuple[_Grid, np.ndarray, np.ndarray]:
+    """The grid and its points in the team frame (relative to the player) for a body with cos c, sin s."""
+    g = _grid(kp, safety, n_rings, n_sectors)
+    gbx = g.rad * np.cos(g.ang * DEG)
+    gby = g.rad * np.sin(g.ang * DEG)
+    return g, gbx * c - gby * s, gbx * s + gby * c
 
 
 def _closest_point(cx: float, cy: float, radius: float, tx: float, ty: float,
@@ -290,12 +299,8 @@ def plan_kick(
     if (best is not None and best.error <= tolerance) or max_kicks < 2:
         return best if best is not None else _fallback_stop(rx, ry, bvx, bvy, body, rate0, a0, tx, ty)
 
-    g = _grid(kp, safety)
     c, s = math.cos(body * DEG), math.sin(body * DEG)
-    gbx = g.rad * np.cos(g.ang * DEG)
-    gby = g.rad * np.sin(g.ang * DEG)
-    gx = gbx * c - gby * s  # grid in the team frame, relative to the player at the next cycle
-    gy = gbx * s + gby * c
+    g, gx, gy = _team_grid(kp, safety, _RINGS, _SECTORS, c, s)
     # First kick moves the ball to grid point i: w0 = g_i - r0 + pv0.
     w0x, w0y = gx - rx + pvx, gy - ry + pvy
     ok1 = (np.hypot(w0x - bvx, w0y - bvy) <= a0) & (np.hypot(w0x, w0y) <= kp.speed_max)
@@ -316,7 +321,14 @@ def plan_kick(
                           [(float(w0x[i]), float(w0y[i])), (float(fx[j]), float(fy[j]))], tx, ty, tolerance)
     if best is not None and (best.error <= tolerance or max_kicks < 3):
         return best
-    # Three kicks: g_i (reachable now) -> g_k -> last kick.
+    # Three kicks: g_i (reachable now) -> g_k -> last kick, on the coarse grid.
+    g, gx, gy = _team_grid(kp, safety, _RINGS3, _SECTORS3, c, s)
+    w0x, w0y = gx - rx + pvx, gy - ry + pvy
+    ok1 = (np.hypot(w0x - bvx, w0y - bvy) <= a0) & (np.hypot(w0x, w0y) <= kp.speed_max)
+    idx = np.nonzero(ok1)[0]
+    if idx.size == 0:
+        return best if best is not None else _fallback_stop(rx, ry, bvx, bvy, body, rate0, a0, tx, ty)
+    cvx, cvy = w0x[idx] * bd, w0y[idx] * bd
     w1x_ = gx[None, :] - gx[idx, None] + pv1x  # (len(idx), m): velocity moving the ball from g_i to g_k
     w1y_ = gy[None, :] - gy[idx, None] + pv1y
     ok2 = (np.hypot(w1x_ - cvx[:, None], w1y_ - cvy[:, None]) <= g.amax[idx, None]) & \
