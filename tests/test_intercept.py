@@ -322,3 +322,40 @@ def test_move_model_cache_follows_effort():
     pt = PlayerType()
     assert move_model(pt, 0.8).accel < move_model(pt, 1.0).accel
     assert move_model(pt, 1.0) is move_model(pt, 1.0)
+
+
+def test_world_helpers_use_the_world_state():
+    from team.skills.intercept import (
+        OPPONENT_MARGIN,
+        SELF_MARGIN,
+        fastest_opponent,
+        fastest_teammate,
+        self_intercept,
+    )
+    from team.world.players import PlayerTrack
+    from team.world.world_model import WorldModel
+
+    wm = WorldModel("Us", "l", 7)
+    me, b = wm.me, wm.ball
+    me.x, me.y, me.vx, me.vy, me.body, me.effort = -5.0, 2.0, 0.1, 0.0, 30.0, 0.9
+    b.x, b.y, b.vx, b.vy, b.last_seen = 4.0, -3.0, -0.8, 0.6, 0
+    mate = PlayerTrack("our", 5, False, 10.0, 0.0, 0, 0.1)
+    mate.body = 180.0
+    opp_near = PlayerTrack("their", 3, False, 3.0, 0.0, 0, 0.1)
+    opp_far = PlayerTrack("their", 4, False, 30.0, 20.0, 0, 0.1)
+    wm.players.named = {("our", 5): mate, ("their", 3): opp_near, ("their", 4): opp_far}
+    n, pt = self_intercept(wm)
+    assert pt == pytest.approx(ball_at((4.0, -3.0), (-0.8, 0.6), n), abs=1e-9)
+    # Own model: the own type at the own effort, a little inside the kickable area.
+    ph = Phys(effort=0.9)
+    assert n == intercept_cycle((4.0, -3.0), (-0.8, 0.6), (-5.0, 2.0), (0.1, 0.0), 30.0, ph.ptype(),
+                                margin=SELF_MARGIN)
+    opt = brute_intercept((4.0, -3.0, -0.8, 0.6), (-5.0, 2.0, 0.1, 0.0, 30.0), ph, ph.kickable + SELF_MARGIN,
+                          n + 3)
+    assert opt <= n <= opt + 2
+    who, n_mate, _ = fastest_teammate(wm)
+    assert who is mate and n_mate == intercept_cycle((4.0, -3.0), (-0.8, 0.6), (10.0, 0.0), (0, 0), 180.0)
+    who, n_opp, _ = fastest_opponent(wm)
+    assert who is opp_near
+    assert n_opp == intercept_cycle((4.0, -3.0), (-0.8, 0.6), (3.0, 0.0), (0, 0), None,
+                                    margin=OPPONENT_MARGIN)
