@@ -172,6 +172,9 @@ def _cmd_positioning(args: argparse.Namespace) -> int:
         path = out / "midfield-tracks.png"
         P.plot_tracks(sets, reference, path, args.methods)
         print(f"wrote {path}")
+        path = out / "response.png"
+        P.plot_response(sets, reference, path, args.methods)
+        print(f"wrote {path}")
     return 0
 
 

@@ -141,7 +141,7 @@ class DaskExecutor(Executor):
 
     def as_completed(self, futures: set[Any]) -> Any:
         """The first future to finish (Dask futures are not concurrent.futures)."""
-        return [next(iter(self._as_completed(futures)))]
+        return [next(iter(self._as_completed(futures, loop=self.client.loop)))]
 
     def close(self) -> None:
         """Close the client (the scheduler and workers keep running)."""

@@ -102,15 +102,21 @@ def grid_errors(formation: Formation, reference: Formation, balls: np.ndarray) -
 
 
 def leave_one_out(
-    samples: Formation, method: str, ngnet_options: Mapping[str, Any] | None = None, limit: int = 0
+    samples: Formation,
+    method: str,
+    ngnet_options: Mapping[str, Any] | None = None,
+    limit: int = 0,
+    indices: Sequence[int] | None = None,
 ) -> ErrorStats:
     """Error at each sample of a model built from all the other samples (``limit`` > 0: that many,
-    evenly spread over the sample indices)."""
+    evenly spread over the sample indices; ``indices``: exactly those samples)."""
     n = samples.n_samples
     if n < 2:
         return ErrorStats.of(np.zeros((0, 1)))
     idx = np.arange(n)
-    if 0 < limit < n:
+    if indices is not None:
+        idx = np.asarray(indices, dtype=int)
+    elif 0 < limit < n:
         idx = np.unique(np.linspace(0, n - 1, limit).round().astype(int))
     rows = []
     for i in idx:
@@ -287,12 +293,52 @@ def plot_tracks(
                     linestyle="--",
                     gid="reference",
                 )
-                ax.plot(pos[:, j, 0], pos[:, j, 1], color="#1f4fbf", linewidth=2.0, gid="players")
-                ax.plot(pos[-1:, j, 0], pos[-1:, j, 1], "o", color="#1f4fbf", markersize=4)
+                ax.plot(pos[:, j, 0], pos[:, j, 1], color="#1f4fbf", linewidth=0.8, alpha=0.6)
+                # one dot per 5 m of ball travel: a frozen target piles its dots up, a jump leaves a gap
+                ax.plot(pos[::5, j, 0], pos[::5, j, 1], "o", color="#1f4fbf", markersize=3.5, gid="players")
             sb = samples.balls
             ax.scatter(sb[:, 0], sb[:, 1], s=5, c="#e8e8e8", zorder=3, gid="samples")
             ax.set_title(f"{set_name} / {method}: mobility {mobility(f, reference):.2f}", fontsize=10)
     fig.suptitle(f"Target paths while the ball moves from x = {-MIDFIELD_X:g} to {MIDFIELD_X:g} at y = {y:g} "
-                 "(blue; dot = end), yellow dashes: reference", fontsize=12)  # fmt: skip
+                 "(blue dots: every 5 m of ball travel), yellow dashes: reference", fontsize=12)  # fmt: skip
+    fig.savefig(str(path), format="png", facecolor="white")
+    return fig
+
+
+def plot_response(
+    sets: Mapping[str, Formation],
+    reference: Formation,
+    path: str | Path,
+    methods: Sequence[str] = METHODS,
+    ngnet_options: Mapping[str, Any] | None = None,
+    unums: Sequence[int] = (6, 11),
+    y: float = 0.0,
+) -> Any:
+    """One panel per set: target x of players ``unums`` against ball x across the whole pitch."""
+    from formations.plot import DPI, _mpl
+
+    mpl = _mpl()
+    fig = mpl.figure.Figure(figsize=(5.2 * len(sets), 4.2), dpi=DPI)
+    xs = np.linspace(-PITCH_HALF_LENGTH, PITCH_HALF_LENGTH, 211)
+    balls = np.column_stack([xs, np.full_like(xs, y)])
+    ref = reference.positions(balls)
+    colours = {"delaunay": "#1f4fbf", "ngnet": "#d9822b", "sbsp": "#3a9a3a"}
+    styles = ("-", "--", ":")
+    for k, (set_name, samples) in enumerate(sets.items()):
+        ax = fig.add_subplot(1, len(sets), k + 1)
+        ax.axvspan(-MIDFIELD_X, MIDFIELD_X, color="#eeeeee", zorder=0)
+        for i, u in enumerate(unums):
+            ax.plot(xs, ref[:, u - 1, 0], color="black", linewidth=3, alpha=0.25, linestyle=styles[i % 3])
+            for m in methods:
+                pos = method_formation(samples, m, ngnet_options).positions(balls)
+                ax.plot(xs, pos[:, u - 1, 0], color=colours.get(m), linestyle=styles[i % 3], linewidth=1.4,
+                        label=f"{m} #{u}", gid=f"response-{m}-{u}")  # fmt: skip
+        ax.set_title(f"{set_name} ({samples.n_samples} samples)")
+        ax.set_xlabel(f"ball x (y = {y:g}); grey band: |x| < {MIDFIELD_X:g}")
+        ax.set_ylabel("target x")
+        ax.legend(fontsize=7, ncol=2)
+    fig.suptitle("Target x of players " + ", ".join(f"#{u}" for u in unums)
+                 + " against ball x; thick grey: reference", fontsize=11)  # fmt: skip
+    fig.tight_layout()
     fig.savefig(str(path), format="png", facecolor="white")
     return fig

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import json
 import math
+import warnings
 from collections.abc import Iterable, Sequence
 from dataclasses import asdict, dataclass
 from itertools import combinations
@@ -94,7 +95,9 @@ def compare(a: Cell, b: Cell, names: tuple[str, str] = ("a", "b")) -> Test:
     if a.std == 0 and b.std == 0:
         t, pt = (math.copysign(math.inf, a.mean - b.mean), 0.0)  # two different constants
     else:
-        r = stats.ttest_ind(va, vb, equal_var=False)
+        with warnings.catch_warnings():  # scipy warns about "precision loss" on one constant side
+            warnings.simplefilter("ignore", RuntimeWarning)
+            r = stats.ttest_ind(va, vb, equal_var=False)
         t, pt = float(r.statistic), float(r.pvalue)
     m = stats.mannwhitneyu(va, vb, alternative="two-sided")
     return Test(*names, t, pt, float(m.statistic), float(m.pvalue))
@@ -207,7 +210,7 @@ def plot_table(rep: Report, metrics: Sequence[str], title: str, path: str | Path
         ax = fig.add_subplot(1, len(metrics), p + 1)
         for i, m in enumerate(rep.methods):
             cells = [rep.cell(s, m, k) for s in rep.sets]
-            means = [c.mean if c.n else 0.0 for c in cells]
+            means = [c.mean if c.n else math.nan for c in cells]  # no bar for a missing configuration
             stds = [c.std if c.n > 1 and math.isfinite(c.std) else 0.0 for c in cells]
             ax.bar(x + (i - (len(rep.methods) - 1) / 2) * width, means, width, yerr=stds, capsize=4,
                    color=METHOD_COLOUR.get(m), label=METHOD_LABEL.get(m, m), gid=f"bars-{m}")  # fmt: skip

@@ -14,6 +14,7 @@ import datetime as dt
 import gzip
 import json
 import logging
+import math
 import os
 import shutil
 import socket
@@ -32,6 +33,8 @@ log = logging.getLogger(__name__)
 MatchFn = Callable[[MatchSpec], dict[str, Any]]
 #: Retries of a match that failed to start because its freshly picked ports were taken meanwhile.
 PORT_RETRIES = 2
+#: Seconds per server cycle before kick-off in synch mode (connect_wait counts these).
+CONNECT_WAIT_CYCLE = 0.05
 
 
 def _now() -> str:
@@ -106,7 +109,10 @@ def play_match(spec: MatchSpec) -> dict[str, Any]:
     log_dir.mkdir(parents=True)
     for name, text in spec.files.items():
         (log_dir / name).write_text(text, encoding="utf-8")
-    extra = (f"player::random_seed={spec.seed}", *spec.server_args)
+    # both teams get their whole connect timeout before the referee kicks off without one of them
+    # (team.match's default connect_wait of 600 cycles, ~30 s, is too short on a loaded machine)
+    connect_wait = math.ceil(2 * spec.connect_timeout / CONNECT_WAIT_CYCLE)
+    extra = (f"server::connect_wait={connect_wait}", f"player::random_seed={spec.seed}", *spec.server_args)
     t0 = time.monotonic()
     result = None
     for attempt in range(PORT_RETRIES + 1):
