@@ -359,3 +359,128 @@ def test_world_helpers_use_the_world_state():
     assert who is opp_near
     assert n_opp == intercept_cycle((4.0, -3.0), (-0.8, 0.6), (3.0, 0.0), (0, 0), None,
                                     margin=OPPONENT_MARGIN)
+
+
+# ---- live: the real server with its noise switched off ---------------------------------------------------
+class LiveField:
+    """A synch-mode rcssserver with one left player (fullstate on, noise off) and a trainer that places the
+    ball and the player. ``step(cmd)`` sends cmd + (done) and returns the fullstate of the next cycle."""
+
+    NOISE_OFF = ("server::player_rand=0", "server::ball_rand=0", "server::kick_rand=0",
+                 "server::wind_none=true", "server::wind_force=0", "server::wind_rand=0")
+
+    def __init__(self, conn, trainer, trainer_addr) -> None:
+        self.conn, self.trainer, self.trainer_addr = conn, trainer, trainer_addr
+        self.fs = None
+
+    @classmethod
+    def session(cls, rcssserver: str, tmp_path):
+        """Context manager yielding a LiveField in play_on with the player at (0, 0)."""
+        import contextlib
+        import socket
+
+        from team.connection import Connection
+        from team.server import LocalServer, free_udp_port_block
+
+        @contextlib.contextmanager
+        def run():
+            port = free_udp_port_block(3)
+            args = [f"server::port={port}", f"server::coach_port={port + 1}",
+                    f"server::olcoach_port={port + 2}", "server::game_logging=false",
+                    "server::text_logging=false", "server::keepaway_logging=false",
+                    "server::fullstate_l=true", "server::synch_mode=true", "server::coach=true",
+                    "server::connect_wait=1000", *cls.NOISE_OFF]
+            with (
+                LocalServer(rcssserver, args, port, str(tmp_path)),
+                Connection("127.0.0.1", port, "SkillTest") as conn,
+                socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as trainer,
+            ):
+                conn.connect()
+                trainer.bind(("127.0.0.1", 0))
+                trainer.settimeout(2.0)
+                trainer.sendto(b"(init (version 19))\0", ("127.0.0.1", port + 1))
+                _, addr = trainer.recvfrom(9000)
+                field = cls(conn, trainer, addr)
+                field.step("(move 0 0)")
+                field.train("(change_mode play_on)")
+                field.step()
+                field.step()
+                yield field
+                conn.bye()
+
+        return run()
+
+    def train(self, text: str) -> None:
+        self.trainer.sendto(text.encode() + b"\0", self.trainer_addr)
+
+    def step(self, cmd: str = "") -> object:
+        from team import messages as m
+        from team.parse import parse
+
+        if cmd:
+            self.conn.send(cmd)
+        self.conn.send("(done)")
+        while True:
+            text = self.conn.recv(5.0)
+            assert text is not None, "server stopped talking"
+            msg = parse(text)
+            if isinstance(msg, m.FullState):
+                self.fs = msg
+            elif isinstance(msg, m.Think):
+                return self.fs
+
+    def place(self, player: tuple, ball: tuple, settle: int = 2) -> tuple[tuple, tuple]:
+        """Trainer-move the player (x, y, body, vx, vy) and the ball (x, y, vx, vy); after `settle` steps
+        return the exact (player state (x, y, vx, vy, body), ball state) from fullstate."""
+        x, y, body, vx, vy = player
+        self.train(f"(move (player SkillTest 1) {x} {y} {body} {vx} {vy})")
+        self.train(f"(move (ball) {ball[0]} {ball[1]} 0 {ball[2]} {ball[3]})")
+        for _ in range(settle):
+            self.step()
+        return self.state()
+
+    def state(self) -> tuple[tuple, tuple]:
+        fs = self.fs
+        (me,) = [p for p in fs.players if p.side == "l" and p.unum == 1]
+        return (me.x, me.y, me.vx, me.vy, me.body), tuple(fs.ball)
+
+    @property
+    def player_type(self) -> int:
+        (me,) = [p for p in self.fs.players if p.side == "l" and p.unum == 1]
+        return me.type
+
+
+@pytest.mark.live
+def test_live_chase_arrives_when_predicted(rcssserver, tmp_path):
+    """The real server (noise off): the chase reaches the ball no later than intercept_cycle predicted."""
+    import random
+
+    rng = random.Random(7)
+    diffs = []
+    with LiveField.session(rcssserver, tmp_path) as field:
+        assert field.player_type == 0
+        for _ in range(12):
+            bs, bd = rng.uniform(0.0, 2.0), rng.uniform(-math.pi, math.pi)
+            ps, pd = rng.uniform(0.0, 0.8), rng.uniform(-math.pi, math.pi)
+            ball0 = (rng.uniform(-10, 10), rng.uniform(-10, 10), bs * math.cos(bd), bs * math.sin(bd))
+            player0 = (rng.uniform(-10, 10), rng.uniform(-10, 10), rng.uniform(-180, 180), ps * math.cos(pd),
+                       ps * math.sin(pd))
+            s, b = field.place(player0, ball0)
+            n = intercept_cycle(b[:2], b[2:], s[:2], s[2:4], s[4])
+            if n > 25:
+                continue
+            got = None
+            for m in range(n + 3):
+                if math.hypot(b[0] - s[0], b[1] - s[1]) <= PHYS_DEFAULT.kickable:
+                    got = m
+                    break
+                cmd = chase_command(b[:2], b[2:], s[:2], s[2:4], s[4]) or ""
+                field.step(cmd)
+                s, b = field.state()
+            assert got is not None and got <= n + 1, f"predicted {n}, got {got}"
+            diffs.append(got - n)
+    print("live chase: arrival - prediction", diffs)
+    assert len(diffs) >= 4 and sum(diffs) <= 1, diffs
+
+
+PHYS_DEFAULT = Phys()
