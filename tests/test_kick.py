@@ -213,3 +213,35 @@ def test_hetero_type_uses_its_kickable_margin():
     vel, _, dists = run_plan(plan, (0.0, 0.0, 0.0, 0.0, 0.0), (*rel, 0.0, 0.0), ph)
     check_path(dists, ph)
     assert vel == pytest.approx((1.0, 0.0), abs=1e-6)
+
+
+@pytest.mark.live
+def test_live_kick_plans_on_the_real_server(rcssserver, tmp_path):
+    """rcssserver 19 with noise off: re-planning every cycle gives the wanted first-step velocity."""
+    from tests.test_intercept import LiveField
+
+    rng = random.Random(11)
+    errors, kicks = [], []
+    with LiveField.session(rcssserver, tmp_path) as field:
+        assert field.player_type == 0
+        for _ in range(10):
+            body = rng.uniform(-180.0, 180.0)
+            r, ra = rng.uniform(COLLIDE + 0.1, PH.kickable - 0.1), rng.uniform(-180.0, 180.0)
+            bx, by = _polar(r, ra)
+            s, b = field.place((0.0, 0.0, body, 0.0, 0.0), (bx, by, 0.0, 0.0))
+            tdir, tspeed = rng.uniform(-180.0, 180.0), rng.uniform(0.8, 2.7)
+            want = _polar(tspeed, tdir)
+            for n in range(1, 4):
+                d = math.hypot(b[0] - s[0], b[1] - s[1])
+                assert COLLIDE <= d <= PH.kickable, f"kick {n}: ball {d:.3f} from the player"
+                plan = _plan(s, b, tdir, tspeed)
+                field.step(plan.command)
+                s, b = field.state()
+                if plan.n_kicks == 1:
+                    break
+            assert plan.exact
+            vel = (b[2] / PH.ball_decay, b[3] / PH.ball_decay)
+            errors.append(math.hypot(vel[0] - want[0], vel[1] - want[1]))
+            kicks.append(n)
+    print("live kicks: kicks used", kicks, "max error", max(errors))
+    assert max(errors) <= TOL, errors
