@@ -324,6 +324,11 @@ def run_match(
     team_exit_grace: float = 8.0,
 ) -> MatchResult:
     """Play one half of ``cycles`` cycles and return the result; raises MatchError with a one-line reason."""
+    from team.config import TEAM_NAME_RE
+
+    for name in (left_name, right_name):
+        if not TEAM_NAME_RE.match(name):
+            raise MatchError(f"team name {name!r} is not 1-15 characters of [A-Za-z0-9_+-]")
     binary = binary or find_rcssserver()
     if binary is None:
         raise MatchError("no rcssserver found: put it on PATH or set $RCSSSERVER")

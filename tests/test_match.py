@@ -114,6 +114,8 @@ def test_cli_errors_are_one_line(capsys: pytest.CaptureFixture[str], tmp_path: P
                                  monkeypatch: pytest.MonkeyPatch) -> None:  # fmt: skip
     assert main(["--cycles", "0", "--log-dir", str(tmp_path)]) == 2
     assert capsys.readouterr().err.count("\n") == 1
+    assert main(["--cycles", "10", "--log-dir", str(tmp_path), "--right-name", "Way.Too.Long.Name.X"]) == 2
+    assert "is not 1-15 characters" in capsys.readouterr().err
     monkeypatch.setenv("RCSSSERVER", str(tmp_path / "no-such-server"))
     assert main(["--cycles", "10", "--log-dir", str(tmp_path)]) == 2
     err = capsys.readouterr().err
