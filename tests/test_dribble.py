@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 
+import pytest
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
@@ -153,3 +154,38 @@ def test_safety_agrees_with_the_oracle(ox, oy, obody, cycles):
         assert not safe, f"opponent reaches at {opt}, ours {plan.reach_cycle}, model {first}"
     if opt > plan.reach_cycle + 2:
         assert safe, f"opponent needs {opt}, ours {plan.reach_cycle}, model {first}"
+
+
+@pytest.mark.live
+def test_live_dribble_on_the_real_server(rcssserver, tmp_path):
+    """rcssserver 19 with noise off: kick, chase, and the ball is kickable again by the planned cycle."""
+    import random
+
+    from tests.test_intercept import LiveField
+
+    rng = random.Random(3)
+    late = []
+    with LiveField.session(rcssserver, tmp_path) as field:
+        for _ in range(8):
+            body = rng.uniform(-180.0, 180.0)
+            bx, by = _polar(rng.uniform(COLLIDE + 0.1, PH.kickable - 0.1), body + rng.uniform(-90.0, 90.0))
+            s, b = field.place((0.0, 0.0, body, 0.0, 0.0), (bx, by, 0.0, 0.0))
+            direction = body + rng.uniform(-40.0, 40.0)
+            cycles = rng.randint(2, 6)
+            plan = _plan(s, b, direction, cycles)
+            if plan is None or plan.n_kicks != 1:
+                continue
+            field.step(plan.command)
+            got = None
+            for m in range(1, plan.reach_cycle + 2):
+                s, b = field.state()
+                d = math.hypot(b[0] - s[0], b[1] - s[1])
+                assert d >= COLLIDE, f"collision at cycle {m}"
+                if d <= PH.kickable:
+                    got = m
+                    break
+                cmd = chase_command(b[:2], b[2:], s[:2], s[2:4], s[4], margin=SELF_MARGIN)
+                field.step(cmd or "")
+            late.append((got or 99) - plan.reach_cycle)
+    print("live dribble: regained - planned", late)
+    assert len(late) >= 5 and max(late) <= 0, late
