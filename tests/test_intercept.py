@@ -484,3 +484,10 @@ def test_live_chase_arrives_when_predicted(rcssserver, tmp_path):
 
 
 PHYS_DEFAULT = Phys()
+
+
+def test_non_finite_input_is_a_value_error():
+    with pytest.raises(ValueError, match="non-finite"):
+        intercept_cycle((math.nan, 0.0), (0.0, 0.0), (0.0, 0.0), (0.0, 0.0), 0.0)
+    with pytest.raises(ValueError, match="non-finite"):
+        intercept((0.0, 0.0), (0.0, 0.0), (0.0, math.inf), (0.0, 0.0), 0.0)

@@ -245,3 +245,8 @@ def test_live_kick_plans_on_the_real_server(rcssserver, tmp_path):
             kicks.append(n)
     print("live kicks: kicks used", kicks, "max error", max(errors))
     assert max(errors) <= TOL, errors
+
+
+def test_non_finite_input_is_a_value_error():
+    with pytest.raises(ValueError, match="non-finite"):
+        plan_kick((0.5, 0.0), (math.nan, 0.0), 0.0, 0.0, 1.0)

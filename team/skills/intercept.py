@@ -240,6 +240,14 @@ def _search(bx: float, by: float, bvx: float, bvy: float, px: float, py: float, 
     return NEVER
 
 
+def _check(bx: float, by: float, bvx: float, bvy: float, pp: Sequence[float], pv: Sequence[float],
+           body: float | None) -> None:
+    """ValueError naming the input when a coordinate is NaN or infinite (one isfinite on the sum)."""
+    if not math.isfinite(bx + by + bvx + bvy + pp[0] + pp[1] + pv[0] + pv[1] + (body or 0.0)):
+        raise ValueError(f"intercept: non-finite input ball=({bx}, {by}) v=({bvx}, {bvy}) player={tuple(pp)} "
+                         f"v={tuple(pv)} body={body}")
+
+
 def intercept(
     ball_pos: Sequence[float],
     ball_vel: Sequence[float],
@@ -263,6 +271,7 @@ def intercept(
     bt = DEFAULT_BALL if ball_decay == 0.94 else ball_table(ball_decay)
     bx, by = ball_pos[0], ball_pos[1]
     bvx, bvy = ball_vel[0], ball_vel[1]
+    _check(bx, by, bvx, bvy, player_pos, player_vel, body)
     n = _search(bx, by, bvx, bvy, player_pos[0], player_pos[1], player_vel[0], player_vel[1], body, mm,
                 mm.radius + margin, bt, max_cycle)
     f = bt.path[min(n, max_cycle, len(bt.path) - 1)]
@@ -285,6 +294,7 @@ def intercept_cycle(
     """Earliest cycle only (see ``intercept``); NEVER when unreachable within max_cycle."""
     mm = ptype if isinstance(ptype, MoveModel) else move_model(ptype, effort)
     bt = DEFAULT_BALL if ball_decay == 0.94 else ball_table(ball_decay)
+    _check(ball_pos[0], ball_pos[1], ball_vel[0], ball_vel[1], player_pos, player_vel, body)
     return _search(ball_pos[0], ball_pos[1], ball_vel[0], ball_vel[1], player_pos[0], player_pos[1],
                    player_vel[0], player_vel[1], body, mm, mm.radius + margin, bt, max_cycle)
 

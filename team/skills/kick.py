@@ -283,6 +283,9 @@ def plan_kick(
     rx, ry = float(ball_rel[0]), float(ball_rel[1])
     bvx, bvy = float(ball_vel[0]), float(ball_vel[1])
     pvx, pvy = float(player_vel[0]), float(player_vel[1])
+    if not math.isfinite(rx + ry + bvx + bvy + pvx + pvy + body + direction + speed):
+        raise ValueError(f"plan_kick: non-finite input ball_rel=({rx}, {ry}) ball_vel=({bvx}, {bvy}) "
+                         f"player_vel=({pvx}, {pvy}) body={body} direction={direction} speed={speed}")
     rate0 = kick_rate(rx, ry, body, kp)
     if rate0 <= 0.0:
         return None
