@@ -13,6 +13,7 @@ import random
 import statistics
 import sys
 import time
+from pathlib import Path
 
 from team.tactics import Snapshot, decide_with_ball
 from team.tactics.candidates import generate
@@ -36,11 +37,21 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--n", type=int, default=300, help="number of random situations (default 300)")
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--repeat", type=int, default=3, help="timed runs per situation, best kept (default 3)")
+    ap.add_argument("--reference", metavar="RCG",
+                    help="also compare our decisions with the kicks of a game log (e.g. the reference half)")
+    ap.add_argument("--calibrate", action="store_true",
+                    help="with --reference: calibration of the reach models against the log's outcomes")
     ap.add_argument("--skill", action="store_true",
                     help="also time the team.skills.intercept reach model (tactics.reach.skill_intercept)")
     args = ap.parse_args(argv)
     if args.n < 1 or args.repeat < 1:
         print("bench_tactics: --n and --repeat must be >= 1", file=sys.stderr)
+        return 2
+    if args.reference is not None and not Path(args.reference).is_file():
+        print(f"bench_tactics: no game log at {args.reference}", file=sys.stderr)
+        return 2
+    if args.calibrate and args.reference is None:
+        print("bench_tactics: --calibrate needs --reference RCG", file=sys.stderr)
         return 2
     rng = random.Random(args.seed)
     snaps = [random_snapshot(rng) for _ in range(args.n)]
@@ -80,6 +91,19 @@ def main(argv: list[str] | None = None) -> int:
         print(f"with skill_intercept: mean {ms * 1e3:.3f} ms, median {med * 1e3:.3f} ms,"
               f" max {max(skill_times) * 1e3:.3f} ms ({ms / mean:.2f}x the built-in model); same kind and"
               f" receiver in {agree}/{args.n} situations")
+    if args.reference is not None:
+        from team.replay.rcg import LogError
+        from team.tactics.reference import calibrate, compare_with_log, format_calibration, format_report
+
+        try:
+            print(f"\ndecisions at the final play_on kicks of {args.reference}:")
+            print(format_report(compare_with_log(args.reference)))
+            if args.calibrate:
+                print("\nP(our side touches the kicked ball next), actual kicks re-evaluated:")
+                print(format_calibration(calibrate(args.reference)))
+        except (LogError, OSError) as e:
+            print(f"bench_tactics: {args.reference}: {e}", file=sys.stderr)
+            return 2
     return 0
 
 

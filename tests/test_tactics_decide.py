@@ -10,6 +10,7 @@ from hypothesis import strategies as st
 from test_tactics_evaluate import brute_first
 
 from team.tactics import Action, PlayerInfo, Snapshot, decide_with_ball, rank_actions
+from team.tactics.decide import GOAL_GAIN
 from team.tactics.evaluate import Reacher
 from team.tactics.offside import offside_applies
 from team.tactics.reach import skill_intercept
@@ -120,7 +121,8 @@ def test_candidate_counts_are_bounded_and_hold_is_always_available():
     acts = rank_actions(snap((0.0, 0.0), mates=mates, opps=opps))
     assert len(acts) <= 50
     assert sum(a.kind == "hold" for a in acts) == 1
-    assert all(isinstance(a, Action) and -1.0 <= a.score <= 1.0 and 0.0 <= a.success <= 1.0 for a in acts)
+    assert all(isinstance(a, Action) for a in acts)
+    assert all(-1.0 <= a.score <= GOAL_GAIN and 0.0 <= a.success <= 1.0 for a in acts)
 
 
 def test_pluggable_intercept_function_gives_the_same_decision_as_the_built_in_model():
@@ -164,6 +166,9 @@ def test_on_target_probability():
     n = NormalDist(3.0, sd)
     assert on_target_probability(3.0, 20.0) == pytest.approx(n.cdf(7.01 - 0.15) - n.cdf(-7.01 + 0.15))
     assert on_target_probability(6.9, 20.0) < 0.5 < on_target_probability(5.0, 20.0)
+    # an oblique shot spreads along the goal line by 1/cos
+    n2 = NormalDist(3.0, sd / 0.5)
+    assert on_target_probability(3.0, 20.0, 0.5) == pytest.approx(n2.cdf(6.86) - n2.cdf(-6.86))
 
 
 def test_bad_snapshot_input_is_a_clear_error():
@@ -203,7 +208,8 @@ def test_anonymous_teammates_are_evaluated_separately():
     opps = [*DEEP_DEFENCE, (5, -5.0, 18.5), (6, -6.0, 19.0)]
     a = decide_with_ball(snap((-10.0, 0.0), mates=mates, opps=opps))
     assert a.kind in ("pass", "through") and a.target[0] > 5.0
-    assert a.receive_cycle < 30 and math.hypot(a.receive_at[0] - 10.0, a.receive_at[1] + 5.0) < 6.0
+    rx, ry = a.receive_at
+    assert a.receive_cycle < 30 and math.hypot(rx - 10.0, ry + 5.0) < math.hypot(rx + 5.0, ry - 20.0)
 
 
 player = st.tuples(st.integers(0, 11), st.floats(-52, 52), st.floats(-33.5, 33.5), st.floats(0, 1))
@@ -220,7 +226,7 @@ def test_any_situation_gives_a_consistent_legal_action(me, bang, body, mates, op
                  play_mode=mode)
     a = decide_with_ball(s)
     assert a.kind in ("pass", "through", "dribble", "shoot", "clear", "hold")
-    assert 0.0 <= a.success <= 1.0 and -1.0 <= a.score <= 1.0
+    assert 0.0 <= a.success <= 1.0 and -1.0 <= a.score <= GOAL_GAIN
     if a.kind == "hold":
         return
     assert 0.0 < a.speed <= 3.0

@@ -93,7 +93,8 @@ def test_exit_distance():
 def test_success_from_margin_is_monotone_and_bounded():
     vals = [success_from_margin(m) for m in range(-5, 8)]
     assert all(a < b for a, b in itertools.pairwise(vals))
-    assert success_from_margin(1.0) == pytest.approx(0.5)
+    assert success_from_margin(-2.0) == pytest.approx(0.5)
+    assert success_from_margin(1.0, center=1.0, scale=0.8) == pytest.approx(0.5)
     assert success_from_margin(-1e9) >= 0.0 and success_from_margin(1e9) <= 1.0
 
 

@@ -21,7 +21,6 @@ from team.tactics.evaluate import (
     cycles_to_travel,
     exit_distance,
     self_reacher,
-    success_from_margin,
 )
 from team.tactics.field_value import field_value
 from team.tactics.offside import offside_applies
@@ -30,9 +29,10 @@ from team.tactics.snapshot import Action, Snapshot
 from team.tactics.tackle import danger_at
 
 LOSS_WEIGHT = 0.6
-GOAL_GAIN = 1.0
+GOAL_GAIN = 2.0  # a goal is worth two units of the best possession (field value <= 1)
 DRIBBLE_FACTOR = 0.95  # a dribble gains less than the same point reached by a pass (slower, riskier later)
 HOLD_FACTOR = 0.9
+HOLD_CYCLES = 2.0  # cycles we need with the ball at our feet before it is safe (turn + kick)
 OPP_LOOKAHEAD = 4  # cycles after the receiver's take that still matter for the margin
 CLEAR_HORIZON = 30
 DRIBBLE_HORIZON = 20
@@ -109,7 +109,7 @@ def _eval_kick(ev: Evaluator, snap: Snapshot, c: Candidate, onside: list[Reacher
     best = None
     for tk in takes:
         margin = lim + 3 - tk if t_opp >= NEVER else t_opp - tk
-        pk = success_from_margin(margin) * conf
+        pk = ev.success(margin) * conf
         at = ev.ball_at(bx, by, c.ux, c.uy, c.speed, tk)
         sk = pk * field_value(at[0], at[1]) * factor + (1.0 - pk) * loss
         if best is None or sk > best.score:
@@ -119,14 +119,14 @@ def _eval_kick(ev: Evaluator, snap: Snapshot, c: Candidate, onside: list[Reacher
 
 
 def _eval_hold(ev: Evaluator, snap: Snapshot) -> Outcome:
-    """Keeping the ball where it is: the nearest opponent's reach time against the two cycles we need."""
+    """Keeping the ball where it is: the nearest opponent's reach time against the cycles we need."""
     bx, by = snap.ball_x, snap.ball_y
     best, who = math.inf, 0
     for r in ev.opps:
         t = r.delay + max(0.0, math.hypot(r.x - bx, r.y - by) - r.radius) / r.speed
         if t < best:
             best, who = t, r.unum
-    p = 1.0 if math.isinf(best) else success_from_margin(best - 2.0)
+    p = 1.0 if math.isinf(best) else ev.success(best - HOLD_CYCLES)
     score = p * field_value(bx, by) * HOLD_FACTOR + (1.0 - p) * _loss(bx, by)
     return Outcome(p, score, (bx, by), 0.0, snap.unum, who, best if best < NEVER else NEVER)
 

@@ -21,7 +21,7 @@ HALF_W = 34.0
 OPP_TACKLE_BONUS = 0.2  # opponents also win the ball by tackling a little beyond their kickable area
 GOALIE_CATCH_RADIUS = 1.2  # catchable_area_l (stretch 1) of a goalie inside his penalty area
 MATE_DELAY = 1.0  # a receiver reacts one cycle after the kick
-OPP_DELAY = 0.5  # opponents: half a cycle of reaction/acceleration lag (pessimistic against real players)
+OPP_DELAY = 1.0  # nobody can react to a kick in the cycle it is made: opponents start one cycle late too
 GOALIE_DELAY = 1.5  # a goalie in his area must also turn/accelerate sideways before he can move across
 UNCERTAIN_RADIUS = 2.0  # extra reach radius of an opponent with conf 0
 NEVER = 10_000
@@ -77,9 +77,15 @@ def exit_distance(bx: float, by: float, ux: float, uy: float) -> float:
     return max(best, 0.0)
 
 
-def success_from_margin(margin: float) -> float:
-    """P(we keep the ball) from the cycles our receiver beats the first opponent by (logistic, 0.5 at 1)."""
-    z = (margin - 1.0) / 0.8
+# Logistic P(ours) from the margin (opponent's reach time - ours), fitted (least Brier score) to the 335
+# non-shot final kicks of the reference helios-vs-helios half (scripts/bench_tactics.py --calibrate).
+MARGIN_CENTER, MARGIN_SCALE = -2.0, 1.5  # built-in reach model with OPP_DELAY = 1
+
+
+def success_from_margin(margin: float, center: float = MARGIN_CENTER, scale: float = MARGIN_SCALE) -> float:
+    """P(we keep the ball) from the cycles our receiver beats the first opponent by (logistic, 0.5 at
+    `center`)."""
+    z = (margin - center) / scale
     if z > 30.0:
         return 1.0
     if z < -30.0:
@@ -92,17 +98,17 @@ def in_their_area(x: float, y: float) -> bool:
     return x > HALF_L - 16.5 and -20.16 < y < 20.16
 
 
-def make_reacher(p: PlayerInfo, params: BodyParams, opponent: bool) -> Reacher:
+def make_reacher(p: PlayerInfo, params: BodyParams, opponent: bool, opp_delay: float = OPP_DELAY) -> Reacher:
     """Reacher of another player. Opponents are modelled pessimistically (short delay, tackle bonus,
     uncertainty widens the radius; a goalie in his area catches wider but starts later); teammates react one
     cycle late."""
     speed = top_speed(params)
     if opponent:
         r = params.kickable_area + OPP_TACKLE_BONUS
-        delay = OPP_DELAY
+        delay = opp_delay
         if p.goalie and in_their_area(p.x, p.y):
             r = max(r, GOALIE_CATCH_RADIUS + OPP_TACKLE_BONUS)
-            delay = GOALIE_DELAY
+            delay = opp_delay + (GOALIE_DELAY - OPP_DELAY)
         r += (1.0 - min(max(p.conf, 0.0), 1.0)) * UNCERTAIN_RADIUS
     else:
         r = params.kickable_area
@@ -123,12 +129,16 @@ def self_reacher(snap: Snapshot, direction: float) -> Reacher:
 class Evaluator:
     """Reach checks for one snapshot: opponent and teammate reachers prepared once; optional InterceptFn."""
 
-    __slots__ = ("decay", "intercept", "mates", "opps")
+    __slots__ = ("center", "decay", "intercept", "mates", "opps", "scale")
 
-    def __init__(self, snap: Snapshot, intercept: InterceptFn | None = None) -> None:
+    def __init__(self, snap: Snapshot, intercept: InterceptFn | None = None,
+                 opp_delay: float = OPP_DELAY) -> None:
         self.decay = snap.me_params.ball_decay
         self.intercept = intercept
-        self.opps = [make_reacher(o, snap.params_of(o.ptype), True) for o in snap.opponents]
+        # a reach model may carry its own margin calibration (margin_center / margin_scale attributes)
+        self.center = float(getattr(intercept, "margin_center", MARGIN_CENTER))
+        self.scale = float(getattr(intercept, "margin_scale", MARGIN_SCALE))
+        self.opps = [make_reacher(o, snap.params_of(o.ptype), True, opp_delay) for o in snap.opponents]
         self.mates = [make_reacher(t, snap.params_of(t.ptype), False) for t in snap.teammates]
 
     def first_reach(self, r: Reacher, bx: float, by: float, ux: float, uy: float, v0: float,
@@ -189,6 +199,10 @@ class Evaluator:
                 best, who = t, unum
                 hz = math.ceil(t)  # another player may still beat him within the same cycle
         return best, who
+
+    def success(self, margin: float) -> float:
+        """success_from_margin with this reach model's calibration."""
+        return success_from_margin(margin, self.center, self.scale)
 
     def ball_at(self, bx: float, by: float, ux: float, uy: float, v0: float, t: float) -> tuple[float, float]:
         """Ball position t cycles after the kick."""

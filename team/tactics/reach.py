@@ -1,9 +1,11 @@
 """Adapter from the ball-skills interception model (team.skills.intercept) to the tactics' InterceptFn.
 
 intercept_cycle counts server steps from now (0 = within reach now) for a player with a physical turn/dash
-model and no reaction delay. Per snapshot the adapter adds the lags the tactics assume: a teammate reacts one
-cycle after the kick, we ourselves spend the first cycle kicking; opponents get the reach margin of
-intercept.OPPONENT_MARGIN (plus the goalie's catch radius in his area) and no lag (pessimistic for us).
+model and no reaction delay. Nobody can respond to a kick in the cycle it is made (we are kicking, the others
+do not know yet), so the adapter starts every player one step later: he drifts with his velocity for one
+cycle while the ball makes its first step, and the search runs from there (+1). Opponents get the reach
+margin of intercept.OPPONENT_MARGIN (the goalie's catch radius in his area), we a little less than our
+kickable area (intercept.SELF_MARGIN).
 """
 
 from __future__ import annotations
@@ -11,14 +13,15 @@ from __future__ import annotations
 from team.skills import intercept as ic
 from team.tactics.evaluate import (
     GOALIE_CATCH_RADIUS,
-    MATE_DELAY,
     UNCERTAIN_RADIUS,
     InterceptFn,
     in_their_area,
 )
 from team.tactics.snapshot import PlayerInfo, Snapshot
 
-SELF_LAG = 1  # the kick itself takes the first cycle
+LAG = 1  # cycles before anyone can respond to the kick
+# Margin logistic fitted to the reference half for this model (see evaluate.MARGIN_CENTER).
+SKILL_MARGIN_CENTER, SKILL_MARGIN_SCALE = -0.6, 1.0
 
 
 def skill_intercept(snap: Snapshot) -> InterceptFn:
@@ -40,15 +43,19 @@ def skill_intercept(snap: Snapshot) -> InterceptFn:
             margin = ic.OPPONENT_MARGIN + (1.0 - min(max(p.conf, 0.0), 1.0)) * UNCERTAIN_RADIUS
             if p.goalie and in_their_area(p.x, p.y):
                 margin = max(margin, GOALIE_CATCH_RADIUS + ic.OPPONENT_MARGIN - kickable)
-            lag = 0
         elif id(p) in mate_ids:
-            margin, lag = 0.0, int(MATE_DELAY)
+            margin = 0.0
         else:  # ourselves (dribble)
-            margin, lag = ic.SELF_MARGIN, SELF_LAG
-        n = ic.intercept_cycle((bx, by), (bvx, bvy), (p.x, p.y), (p.vx, p.vy), p.body, model(p.ptype),
-                               margin=margin, ball_decay=decay, max_cycle=max(0, int(horizon) - lag))
+            margin = ic.SELF_MARGIN
+        mm = model(p.ptype)
+        q = mm.decay
+        n = ic.intercept_cycle((bx + bvx, by + bvy), (bvx * decay, bvy * decay), (p.x + p.vx, p.y + p.vy),
+                               (p.vx * q, p.vy * q), p.body, mm, margin=margin, ball_decay=decay,
+                               max_cycle=max(0, int(horizon) - LAG))
         if n >= ic.NEVER:
             return None
-        return n + lag
+        return n + LAG
 
+    fn.margin_center = SKILL_MARGIN_CENTER  # type: ignore[attr-defined]
+    fn.margin_scale = SKILL_MARGIN_SCALE  # type: ignore[attr-defined]
     return fn

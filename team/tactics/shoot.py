@@ -10,16 +10,18 @@ from __future__ import annotations
 import math
 
 from team.tactics.candidates import BALL_SPEED_MAX, GOAL_POST_Y, SHOT_POINTS, kick_accel, max_speed_along
-from team.tactics.evaluate import HALF_L, NEVER, Evaluator, InterceptFn, cycles_to_travel, success_from_margin
+from team.tactics.evaluate import HALF_L, NEVER, Evaluator, InterceptFn, cycles_to_travel
 from team.tactics.snapshot import Snapshot
 
 POST_MARGIN = 0.15  # the ball (r = 0.085) must pass inside the post
-SPREAD_BASE, SPREAD_PER_M = 0.1, 0.03  # sd (m) of the crossing point: base + per metre of flight
+SPREAD_BASE, SPREAD_PER_M = 0.1, 0.03  # sd (m) across the flight path: base + per metre of flight
+MIN_APPROACH = 0.3  # |cos| of the angle between the shot and the goal-line normal: no shots along the line
 
 
-def on_target_probability(gy: float, dist: float) -> float:
-    """P(the ball crosses between the posts) when aimed at y = gy from dist metres (normal spread)."""
-    sd = SPREAD_BASE + SPREAD_PER_M * dist
+def on_target_probability(gy: float, dist: float, approach: float = 1.0) -> float:
+    """P(the ball crosses between the posts) when aimed at y = gy from dist metres: normal spread across the
+    path, stretched along the goal line by 1/approach (approach = |cos| of the angle to the line's normal)."""
+    sd = (SPREAD_BASE + SPREAD_PER_M * dist) / max(approach, 1e-3)
     hi = (GOAL_POST_Y - POST_MARGIN - gy) / (sd * math.sqrt(2.0))
     lo = (-GOAL_POST_Y + POST_MARGIN - gy) / (sd * math.sqrt(2.0))
     return max(0.0, 0.5 * (math.erf(hi) - math.erf(lo)))
@@ -37,9 +39,11 @@ def shot_success(ev: Evaluator, bx: float, by: float, gy: float, v0: float) -> t
         return 0.0, NEVER, 0
     horizon = max(1, math.ceil(t_line))
     ux, uy = dx / dist, dy / dist
+    if ux < MIN_APPROACH:
+        return 0.0, horizon, 0
     t_opp, who = ev.first_of(ev.opps, bx, by, ux, uy, v0, horizon)
-    p_free = 1.0 if t_opp >= NEVER else success_from_margin(t_opp - t_line + 1.0)
-    return p_free * on_target_probability(gy, dist), horizon, (0 if t_opp >= NEVER else who)
+    p_free = 1.0 if t_opp >= NEVER else ev.success(t_opp - t_line)
+    return p_free * on_target_probability(gy, dist, ux), horizon, (0 if t_opp >= NEVER else who)
 
 
 def best_shot(snap: Snapshot, intercept: InterceptFn | None = None,
