@@ -491,3 +491,17 @@ def test_non_finite_input_is_a_value_error():
         intercept_cycle((math.nan, 0.0), (0.0, 0.0), (0.0, 0.0), (0.0, 0.0), 0.0)
     with pytest.raises(ValueError, match="non-finite"):
         intercept((0.0, 0.0), (0.0, 0.0), (0.0, math.inf), (0.0, 0.0), 0.0)
+
+
+def test_tactics_adapter():
+    from team.skills.intercept import make_intercept_fn
+    from team.tactics.snapshot import PlayerInfo
+
+    fast = Phys(dpr=0.0068, decay=0.45, inertia=6.25)
+    f = make_intercept_fn(types={3: fast.ptype()})
+    slow_info = PlayerInfo(5, 6.0, 4.0, body=0.0)
+    fast_info = PlayerInfo(6, 6.0, 4.0, body=0.0, ptype=3)
+    n = f(slow_info, 0.0, 0.0, 1.0, 0.0, 50)
+    assert n == intercept_cycle((0.0, 0.0), (1.0, 0.0), (6.0, 4.0), (0.0, 0.0), 0.0)
+    assert f(fast_info, 0.0, 0.0, 1.0, 0.0, 50) <= n
+    assert f(slow_info, 0.0, 0.0, 1.0, 0.0, n - 1) is None

@@ -19,7 +19,7 @@ Cycle convention: n = number of server steps from now; 0 = the ball is within re
 from __future__ import annotations
 
 import math
-from collections.abc import Iterable, Sequence
+from collections.abc import Callable, Iterable, Sequence
 from typing import Any, NamedTuple
 
 from team.geometry import DEG, RAD
@@ -386,6 +386,26 @@ def fastest(
             best, best_n = t, n
     f = bt.path[min(best_n, max_cycle, len(bt.path) - 1)]
     return (best, best_n, (bx + bvx * f, by + bvy * f))
+
+
+InterceptFn = Callable[[Any, float, float, float, float, int], "int | None"]
+
+
+def make_intercept_fn(margin: float = 0.0, types: dict[int, Any] | None = None,
+                      ball_decay: float = 0.94) -> InterceptFn:
+    """Adapter for team.tactics' InterceptFn: f(info, bx, by, vx, vy, horizon) -> cycle, or None beyond
+    horizon. ``info`` needs x, y and may have vx, vy, body, ptype (an id looked up in ``types``; unknown ->
+    default type). (vx, vy) is the ball's first-step velocity (a kick given now)."""
+    models = {k: move_model(v) for k, v in (types or {}).items()}
+
+    def f(info: Any, bx: float, by: float, vx: float, vy: float, horizon: int) -> int | None:
+        mm = models.get(getattr(info, "ptype", -1), DEFAULT_MODEL)
+        n = intercept_cycle((bx, by), (vx, vy), (info.x, info.y),
+                            (getattr(info, "vx", 0.0), getattr(info, "vy", 0.0)), getattr(info, "body", None),
+                            mm, margin=margin, ball_decay=ball_decay, max_cycle=horizon)
+        return None if n > horizon else n
+
+    return f
 
 
 def self_intercept(world: Any, margin: float = SELF_MARGIN) -> tuple[int, tuple[float, float]]:
