@@ -17,7 +17,8 @@ from pathlib import Path
 
 from team.params import PlayerType
 from team.skills.dribble import dribble_kick
-from team.skills.intercept import DEFAULT_BALL, DEFAULT_MODEL, RAD, chase_command, fastest, intercept_cycle
+from team.geometry import RAD
+from team.skills.intercept import DEFAULT_BALL, DEFAULT_MODEL, chase_command, fastest, intercept_cycle
 from team.skills.kick import plan_kick
 
 
