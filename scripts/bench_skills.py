@@ -15,9 +15,9 @@ import sys
 import time
 from pathlib import Path
 
+from team.geometry import RAD
 from team.params import PlayerType
 from team.skills.dribble import dribble_kick
-from team.geometry import RAD
 from team.skills.intercept import DEFAULT_BALL, DEFAULT_MODEL, chase_command, fastest, intercept_cycle
 from team.skills.kick import plan_kick
 
