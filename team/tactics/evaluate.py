@@ -152,7 +152,8 @@ class Evaluator:
 
         The time is fractional: cycle t minus the share of a cycle he has to spare when the ball passes him
         (so ties within a cycle go to the player who is there earlier). A player is simulated only when his
-        distance to the path is within his reach at the horizon.
+        distance to the path is within his reach at the horizon. With an external InterceptFn, it is called
+        only for players whom an optimistic straight-line run (no delay) brings to the ball in time.
         """
         d = self.decay
         k = 1.0 / (1.0 - d)
@@ -161,6 +162,9 @@ class Evaluator:
         hz = horizon
         intercept = self.intercept
         for unum, rx, ry, sp, rad, delay, info in rs:
+            external = intercept is not None and info is not None
+            if external:
+                delay = 0.0  # optimistic straight-line bound first: no external call when even it fails
             dx = rx - bx
             dy = ry - by
             a = dx * ux + dy * uy
@@ -170,30 +174,30 @@ class Evaluator:
             reach = sp * (hz - delay) + rad
             if h > reach or a < -reach or a > length + reach:
                 continue
-            if intercept is not None and info is not None:
-                t = intercept(info, bx, by, v0 * ux, v0 * uy, hz)
+            t0 = delay + (h - rad) / sp
+            t = int(t0) + 1 if t0 > 1.0 else 1
+            if t > hz:
+                continue
+            vt = v0 * d ** (t - 1)
+            s = (v0 - vt) * k
+            h2 = h * h
+            found = NEVER
+            while t <= hz:
+                s += vt
+                vt *= d
+                rr = sp * (t - delay) + rad
+                e = s - a
+                q = e * e + h2
+                if q <= rr * rr:
+                    # fractional arrival: how much earlier than this cycle he would be at the ball
+                    slack = (rr - math.sqrt(q)) / sp
+                    found = t - (slack if slack < 1.0 else 1.0)
+                    break
+                t += 1
+            if external and found < NEVER:
+                t = intercept(info, bx, by, v0 * ux, v0 * uy, hz)  # type: ignore[misc]
                 t = NEVER if t is None or t > hz else max(float(t), 1.0)
             else:
-                t0 = delay + (h - rad) / sp
-                t = int(t0) + 1 if t0 > 1.0 else 1
-                if t > hz:
-                    continue
-                vt = v0 * d ** (t - 1)
-                s = (v0 - vt) * k
-                h2 = h * h
-                found = NEVER
-                while t <= hz:
-                    s += vt
-                    vt *= d
-                    rr = sp * (t - delay) + rad
-                    e = s - a
-                    q = e * e + h2
-                    if q <= rr * rr:
-                        # fractional arrival: how much earlier than this cycle he would be at the ball
-                        slack = (rr - math.sqrt(q)) / sp
-                        found = t - (slack if slack < 1.0 else 1.0)
-                        break
-                    t += 1
                 t = found
             if t < best:
                 best, who = t, unum
