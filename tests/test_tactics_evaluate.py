@@ -122,3 +122,23 @@ def test_max_speed_along_is_on_the_accel_circle(ang, a, bvx, bvy):
     assert brute(a - 1e-6) - 2e-3 <= s <= brute(a + 1e-6) + 2e-3
     if s > 0.0:
         assert math.hypot(s * ux - bvx, s * uy - bvy) <= a + 1e-9
+
+
+@settings(max_examples=150, deadline=None)
+@given(pts=st.lists(st.tuples(coord, coord, st.floats(-0.5, 0.5), st.floats(-0.5, 0.5),
+                              st.floats(-180, 180)), min_size=1, max_size=6),
+       ang=st.floats(-180, 180), v0=st.floats(0.3, 3.0), horizon=st.integers(1, 30))
+def test_pruning_never_drops_a_player_the_skill_model_lets_reach(pts, ang, v0, horizon):
+    """first_of with skill_intercept equals calling skill_intercept on every opponent (no wrong prune)."""
+    from team.tactics import PlayerInfo
+    from team.tactics.reach import skill_intercept
+
+    opps = [PlayerInfo(i + 1, x, y, 1.0, vx, vy, body) for i, (x, y, vx, vy, body) in enumerate(pts)]
+    snap = Snapshot(x=-50.0, y=-30.0, ball_x=0.0, ball_y=0.0, opponents=opps)
+    fn = skill_intercept(snap)
+    ev = Evaluator(snap, fn)
+    ux, uy = math.cos(math.radians(ang)), math.sin(math.radians(ang))
+    t, _ = ev.first_of(ev.opps, 0.0, 0.0, ux, uy, v0, horizon)
+    direct = [fn(p, 0.0, 0.0, v0 * ux, v0 * uy, horizon) for p in snap.opponents]
+    times = [max(float(d), 1.0) for d in direct if d is not None and d <= horizon]
+    assert t == (min(times) if times else NEVER)
