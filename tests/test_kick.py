@@ -250,3 +250,50 @@ def test_live_kick_plans_on_the_real_server(rcssserver, tmp_path):
 def test_non_finite_input_is_a_value_error():
     with pytest.raises(ValueError, match="non-finite"):
         plan_kick((0.5, 0.0), (math.nan, 0.0), 0.0, 0.0, 1.0)
+
+
+# ---- hold ------------------------------------------------------------------------------------------------
+class _Opp:
+    def __init__(self, x, y, vx=0.0, vy=0.0):
+        self.x, self.y, self.vx, self.vy = x, y, vx, vy
+
+
+def _hold_score(g, w, player, opps, ph: Phys = PH, safety: float = 0.08) -> float:
+    """Criterion of hold_kick, from the oracle: nearest opponent (predicted) minus drift beyond the edge."""
+    nx, ny = player[0] + player[2], player[1] + player[3]
+    near = min([50.0] + [math.hypot(nx + g[0] - o.x - o.vx, ny + g[1] - o.y - o.vy) for o in opps])
+    p1 = (player[2] * ph.decay, player[3] * ph.decay)
+    drift = math.hypot(g[0] + w[0] * ph.ball_decay - p1[0], g[1] + w[1] * ph.ball_decay - p1[1])
+    return near - max(0.0, drift - (ph.kickable - safety))
+
+
+@settings(max_examples=60, deadline=None)
+@given(kick_case(max_ball_speed=0.8), st.floats(1.5, 4.0), st.floats(-180.0, 180.0), st.integers(0, 999))
+def test_hold_kick_parks_the_ball_away_from_the_opponent(case, od, oa, seed):
+    from team.skills.hold import hold_kick
+
+    rng = random.Random(seed)
+    player, ball, _, _ = case
+    ox, oy = _polar(od, oa)
+    opps = [_Opp(player[0] + ox, player[1] + oy)]
+    cmd = hold_kick(ball[:2], ball[2:], player[:2], player[2:4], player[4], opps)
+    a0 = _one_kick_reach(player, ball, PH)
+    p1 = player_step(player, None, PH)
+    best = -math.inf  # brute force over random one-kick targets
+    for _ in range(2000):
+        g = _polar(rng.uniform(COLLIDE + 0.08, PH.kickable - 0.08), rng.uniform(-180.0, 180.0))
+        w = (p1[0] + g[0] - ball[0], p1[1] + g[1] - ball[1])
+        if math.hypot(w[0] - ball[2], w[1] - ball[3]) <= a0 and math.hypot(*w) <= PH.ball_speed_max:
+            best = max(best, _hold_score(g, w, player, opps))
+    if cmd is None:
+        b = ball_step(ball, PH)
+        g = (b[0] - p1[0], b[1] - p1[1])
+        kept = _hold_score(g, (ball[2], ball[3]), player, opps)
+        assert best <= kept + 0.1 + 0.15 or math.hypot(*g) > PH.kickable - 0.08 or best == -math.inf
+        return
+    p, d = _parse(cmd)
+    b = ball_step(ball, PH, kick_accel(player, ball, p, d, PH))
+    g = (b[0] - p1[0], b[1] - p1[1])
+    assert COLLIDE < math.hypot(*g) <= PH.kickable
+    got = _hold_score(g, (b[2] / PH.ball_decay, b[3] / PH.ball_decay), player, opps)
+    assert got >= best - 0.15, f"parked {got:.2f} from the opponent, brute force finds {best:.2f}"
