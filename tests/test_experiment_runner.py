@@ -196,3 +196,39 @@ def test_team_figures_take_our_side_from_the_left() -> None:
     f = team_figures(stats)
     assert (f["goals_for"], f["goals_against"], f["passes"], f["intercepts"]) == (2, 1, 7, 3)
     assert (f["opponent_passes"], f["opponent_intercepts"], f["opponent_shots"]) == (5, 6, 2)
+
+
+def test_dask_missing_is_one_line_with_the_extra(monkeypatch: pytest.MonkeyPatch) -> None:
+    import sys
+
+    monkeypatch.setitem(sys.modules, "distributed", None)  # import distributed -> ImportError
+    with pytest.raises(ExecutorError) as e:
+        make_executor("dask://127.0.0.1:8786")
+    assert "pip install 'delaunay-fc[dask]'" in str(e.value) and "\n" not in str(e.value)
+
+
+def test_keep_logs_games_gzips_the_logs_and_drops_the_rest(tmp_path: Path) -> None:
+    import gzip
+
+    from team.experiment.runner import _compress_and_prune
+
+    d = tmp_path / "m"
+    d.mkdir()
+    rcg, rcl = d / "x.rcg", d / "x.rcl"
+    rcg.write_text("ULG5\n(show 1)\n" * 100)
+    rcl.write_text("0,0\tRecv A_1: (turn 0)\n" * 100)
+    (d / "A-1.log").write_text("log")
+    (d / "sub").mkdir()
+    g, t = _compress_and_prune(d, "games", rcg, rcl)
+    assert sorted(p.name for p in d.iterdir()) == ["x.rcg.gz", "x.rcl.gz"]
+    assert gzip.decompress(Path(g).read_bytes()).decode() == "ULG5\n(show 1)\n" * 100
+    assert gzip.decompress(Path(t).read_bytes()).decode().count("Recv") == 100
+    d2 = tmp_path / "n"
+    d2.mkdir()
+    (d2 / "y.rcg").write_text("x")
+    assert _compress_and_prune(d2, "failed", d2 / "y.rcg", None) == (None, None) and not d2.exists()
+    d3 = tmp_path / "o"
+    d3.mkdir()
+    (d3 / "z.rcg").write_text("x")
+    assert _compress_and_prune(d3, "all", d3 / "z.rcg", None) == (str(d3 / "z.rcg"), None)
+    assert (d3 / "z.rcg").exists()

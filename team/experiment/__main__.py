@@ -193,6 +193,9 @@ def main(argv: list[str] | None = None) -> int:
         return _fail(str(exc))
     except ImportError as exc:
         return _fail(str(exc))
+    except BrokenPipeError:  # e.g. `report ... | head`
+        sys.stderr.close()
+        return 0
     except KeyboardInterrupt:
         print(
             "team.experiment: interrupted; finished matches are recorded, re-run to resume", file=sys.stderr
