@@ -401,7 +401,7 @@ class LiveField:
                 trainer.sendto(b"(init (version 19))\0", ("127.0.0.1", port + 1))
                 _, addr = trainer.recvfrom(9000)
                 field = cls(conn, trainer, addr)
-                field.step("(move 0 0)")
+                field.step("(move -10 0)")
                 field.train("(change_mode play_on)")
                 field.step()
                 field.step()
@@ -411,7 +411,13 @@ class LiveField:
         return run()
 
     def train(self, text: str) -> None:
+        """Send a trainer command and wait for its (ok ...) so it takes effect before this cycle's step."""
         self.trainer.sendto(text.encode() + b"\0", self.trainer_addr)
+        while True:
+            reply = self.trainer.recv(9000).decode(errors="replace")
+            if reply.startswith("(ok"):
+                return
+            assert not reply.startswith("(error"), f"trainer {text}: {reply}"
 
     def step(self, cmd: str = "") -> object:
         from team import messages as m
@@ -433,6 +439,8 @@ class LiveField:
         """Trainer-move the player (x, y, body, vx, vy) and the ball (x, y, vx, vy); after `settle` steps
         return the exact (player state (x, y, vx, vy, body), ball state) from fullstate."""
         x, y, body, vx, vy = player
+        # Park the ball first: a trainer move onto the ball is resolved as a collision at once.
+        self.train(f"(move (ball) {x} {y + 20.0} 0 0 0)")
         self.train(f"(move (player SkillTest 1) {x} {y} {body} {vx} {vy})")
         self.train(f"(move (ball) {ball[0]} {ball[1]} 0 {ball[2]} {ball[3]})")
         for _ in range(settle):

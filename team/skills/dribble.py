@@ -20,6 +20,7 @@ from team.skills.kick import kick_command, kick_params, kick_rate, max_first_spe
 
 MIN_SPEED = 0.3  # below this first speed a one-kick dribble is not worth it: reposition with a kick plan
 _ITER = 10  # bisection steps on the kick speed (3.0 / 2^10 = 0.003 m/cycle)
+_PLAN_SLACK = 0.05  # plan with a radius this much smaller than the chase's: the bisection ends on a boundary
 
 
 class DribblePlan(NamedTuple):
@@ -87,8 +88,8 @@ def dribble_kick(
     smax = max_first_speed(rel, (bvx, bvy), body, direction, kp)
 
     def regain(s: float) -> tuple[int, tuple[float, float]]:
-        return _regain(bx, by, s * ux, s * uy, px, py, pvx, pvy, body, mm, bd, pd, margin, collide,
-                       cycles + 2)
+        return _regain(bx, by, s * ux, s * uy, px, py, pvx, pvy, body, mm, bd, pd, margin - _PLAN_SLACK,
+                       collide, cycles + 2)
 
     s_best: float | None = None
     best: tuple[int, tuple[float, float]] | None = None
