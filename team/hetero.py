@@ -22,6 +22,9 @@ EXTRA_STAMINA_HORIZON = 100.0
 """Cycles over which ``extra_stamina`` (a one-off reserve) is spread in the stamina score."""
 ACCEL_TIE_WEIGHT = 1e-3
 """Weight of ``dash_accel_max`` in the speed score: breaks ties among types capped at player_speed_max."""
+LEFTOVER_WEIGHT = 0.01
+"""Score scale of roles with no criterion (centre backs): they take the best all-round type that is left,
+never at a real cost to the forwards, side backs and midfielders."""
 MAX_FIELD_PLAYERS = 16
 
 
@@ -48,7 +51,7 @@ def is_side_back(role: Role) -> bool:
 
 
 def role_criterion(role: Role) -> str:
-    """SPEED for forwards and side backs, STAMINA for midfielders, else NONE (centre backs: leftovers)."""
+    """SPEED for forwards and side backs, STAMINA for midfielders, else NONE (centre backs, goalie)."""
     if role.type == "FW" or is_side_back(role):
         return SPEED
     if role.type == "MF":
@@ -60,7 +63,8 @@ def role_criterion(role: Role) -> str:
 class ScoreMatrix:
     """Rows = field players (``unums``), columns = type slots; ``slot_types[j]`` is the type id of column j.
 
-    A type with capacity c appears in c columns. ``scores[i][j]`` is the normalised score in [0, 1].
+    A type with capacity c appears in c columns. ``scores[i][j]`` is the normalised score in [0, 1]
+    (roles without a criterion: LEFTOVER_WEIGHT times the mean of both normalised scores).
     """
 
     unums: tuple[int, ...]
@@ -133,7 +137,10 @@ def score_matrix(
     rows = []
     for role in field:
         crit = role_criterion(role)
-        rows.append(tuple(0.0 if crit == NONE else norm[crit][t] for t in slots))
+        if crit == NONE:
+            rows.append(tuple(LEFTOVER_WEIGHT * 0.5 * (norm[SPEED][t] + norm[STAMINA][t]) for t in slots))
+        else:
+            rows.append(tuple(norm[crit][t] for t in slots))
     return ScoreMatrix(tuple(unums), tuple(slots), tuple(rows))
 
 
