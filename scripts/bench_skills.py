@@ -150,9 +150,11 @@ def main(argv: list[str] | None = None) -> int:
             naive_cycle(b, v, t)
 
     n_pl = len(players)
-    t_model = timed(run_model, 1) / n_pl
-    t_fast = timed(run_fastest, 1) / len(scenes)
-    t_naive = timed(run_naive, 1) / n_pl
+    t_model = t_fast = t_naive = math.inf
+    for _ in range(5):  # interleaved rounds, best of each: the machine is shared
+        t_model = min(t_model, timed(run_model, 1) / n_pl)
+        t_naive = min(t_naive, timed(run_naive, 1) / n_pl)
+        t_fast = min(t_fast, timed(run_fastest, 1) / len(scenes))
     cycles = [intercept_cycle(b, v, (t.x, t.y), (t.vx, t.vy), t.body) for b, v, t in players]
     cycles.sort()
     print(f"intercept_cycle: {t_model * 1e6:.1f} us/player ({n_pl} players, median cycle "
