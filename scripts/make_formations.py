@@ -61,6 +61,15 @@ STYLES = (
     Style("normal"),
     Style("offense", push=4.0, width=1.06, shift=0.9, gap=12.0),
     Style("defense", push=-5.0, width=0.9, shift=1.1, gap=9.5),
+    # set-play situations (cf. helios-base's situation files, but from our own rule set): our restarts
+    # spread out and push up to offer passes; theirs pack the lines behind the ball
+    Style("setplay-our", push=5.0, width=1.12, shift=0.8, gap=12.5),
+    Style("setplay-their", push=-7.0, width=0.85, shift=1.15, gap=9.0),
+    Style("kick-in-our", push=3.0, width=1.0, shift=1.35, gap=11.5),
+    Style("kick-in-their", push=-5.0, width=0.88, shift=1.35, gap=9.0),
+    Style("goal-kick-our", push=8.0, width=1.15, shift=0.7, gap=13.0),
+    Style("goal-kick-their", push=-9.0, width=0.9, shift=1.0, gap=9.5),
+    Style("goalie-catch-our", push=6.0, width=1.15, shift=0.7, gap=13.0),
 )
 
 
@@ -178,7 +187,7 @@ HEADER = (
 
 
 def main(argv: list[str] | None = None) -> int:
-    """Write normal/offense/defense.yaml and before-kick-off.yaml; print a one-line summary each."""
+    """Write one file per style (normal, offense, defense, set plays) and before-kick-off.yaml."""
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--out", type=Path, default=ROOT / "conf" / "formations", help="output directory")
     args = ap.parse_args(argv)

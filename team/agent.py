@@ -1,19 +1,31 @@
-"""The per-cycle decision: world model -> list of command strings (at most one body command per cycle).
+"""The per-cycle decision: world model -> list of command strings (exactly one body command per cycle).
 
-Positioning only, for now: in ``before_kick_off`` / ``goal_*`` every player moves to its kick-off spot
-(own half, outside the centre circle when the other side kicks off) and turns to face the ball; in all
-other modes it goes to ``formation.positions(predicted ball)[unum - 1]`` and keeps its head on the ball.
-The goalie stays near its goal. Every cycle carries exactly one body command (``(turn 0)`` when idle).
+Every cycle: classify the play mode (team.behaviors.situation), then
+* before_kick_off / goal_*: ``move`` to the kick-off spot, face the ball;
+* the goalie: catch what is catchable, else guard the ball-goal line (team.behaviors.goalie);
+* ball kickable: the tactics choose pass / dribble / shot / clear / hold, the kick planner kicks
+  (team.behaviors.with_ball); in our restarts only the taker kicks, once, after a short wait;
+* otherwise the fastest teammate (reach times for everybody) chases, the others take the situation's
+  formation target (markers goal-side of dangerous opponents, capped at the offside line) and may tackle.
+The neck keeps the ball in view (narrow view near the ball), scanning when it is lost. With
+``positioning_only`` (or env DELAUNAY_POSITIONING_ONLY=1) nobody kicks or chases: the formation test mode.
 """
 
 from __future__ import annotations
 
 import math
+import os
 from typing import Any, NamedTuple
 
+from team.behaviors import goalie as gk
+from team.behaviors import setplay as sp
+from team.behaviors import situation as sit
+from team.behaviors import with_ball as wb
+from team.behaviors import without_ball as nb
 from team.body import DEFAULT_BODY, BodyParams
 from team.geometry import DEG, RAD, clamp, normalize_angle
 from team.skills.move_to import move_to
+from team.tactics.snapshot import PlayerInfo
 
 BALL_DECAY = 0.94
 PREDICT_CYCLES = 3  # how far ahead the ball is extrapolated for positioning
@@ -27,15 +39,19 @@ MAX_NECK_MOMENT = 180.0
 GOALIE_X = (-52.0, -42.0)  # goalie stays in this band in front of its goal line ...
 GOALIE_Y = (-9.0, 9.0)  # ... and within the goal-area width (+ margin)
 OWN_HALF_X = -0.5  # keep x <= this while the clock is stopped before a kick-off
+NARROW_DIST = 20.0  # m: narrow view (a see every cycle) when the ball is nearer than this
+MARKER_ROLE_X = -15.0  # rows whose kick-off spot lies behind this x mark (defenders)
+POSITIONING_ENV = "DELAUNAY_POSITIONING_ONLY"
 
 _MOVE_MODES = ("before_kick_off", "goal_")
 _SETPLAYS = ("free_kick_", "kick_in_", "corner_kick_", "goal_kick_", "indirect_free_kick_")
+_NO_PLAYERS: tuple[PlayerInfo, ...] = ()
 
 
 class View(NamedTuple):
     """What the decision reads from the world model, in our frame (we attack +x, +y down; degrees)."""
 
-    play_mode: str  # raw server mode string, e.g. "play_on", "kick_off_l", "goal_r_2"
+    play_mode: str  # raw server mode string, e.g. "play_on", "kick_off_l", "goal_r_2" (or normalised)
     side: str  # "l" or "r"
     x: float
     y: float
@@ -48,9 +64,23 @@ class View(NamedTuple):
     stamina: float = 8000.0
     effort: float = 1.0
     params: BodyParams | None = None  # own player type's movement parameters (None: the agent's default)
+    teammates: tuple[PlayerInfo, ...] = _NO_PLAYERS  # without ourselves
+    opponents: tuple[PlayerInfo, ...] = _NO_PLAYERS
+    view_width: str = "normal"
+    ball_seen_ago: int = 0
 
 
 BALL_LOST_CONF = 0.2  # below this world-model ball confidence the ball counts as unknown (neck scans)
+TRACK_MAX_AGE = 30  # cycles: older player tracks are left out of the view
+
+
+def _conf(t: Any) -> float:
+    return max(0.0, 1.0 - math.sqrt(max(float(t.pos_var), 0.0)) / 5.0)
+
+
+def _infos(tracks: Any) -> tuple[PlayerInfo, ...]:
+    return tuple(PlayerInfo(int(t.unum or 0), float(t.x), float(t.y), _conf(t), float(t.vx), float(t.vy),
+                            t.body, bool(t.goalie)) for t in tracks)
 
 
 def view_of(world: Any) -> View:
@@ -64,6 +94,7 @@ def view_of(world: Any) -> View:
     return View(
         world.play_mode, world.side, world.x, world.y, world.vx, world.vy, world.body, world.neck,
         ball_pos, ball_vel, world.stamina, world.effort, world.body_params,
+        _infos(world.teammates), _infos(world.opponents), world.view_width, world.ball_seen_ago,
     )  # fmt: skip
 
 
@@ -132,27 +163,62 @@ def kick_off_spot(x: float, y: float, kicking: bool) -> tuple[float, float]:
     return (x, y)
 
 
+EAGER_SITUATIONS = ("before_kick_off", "normal", "offense", "defense")
+
+
+class LazyFormation:
+    """A formation file loaded (and its positioner built) on first use: the set-play files would otherwise
+    add ~1 s of start-up CPU per player, which delays the connection of 11 players on a loaded machine."""
+
+    def __init__(self, path: Any) -> None:
+        self.path = path
+        self._f: Any = None
+
+    def positions(self, ball: tuple[float, float]) -> Any:
+        """The formation's 11 targets for ``ball`` (loads the file the first time)."""
+        if self._f is None:
+            import formations
+
+            self._f = formations.load(str(self.path))
+        return self._f.positions(ball)
+
+
 def load_formations(cfg: Any) -> dict[str, Any]:
-    """Formation per situation from a TeamConfig (each distinct file loaded once; empty -> normal)."""
+    """Formation per situation from a TeamConfig (each file loaded once; None: not configured; the set-play
+    situations lazily, see LazyFormation)."""
     import formations
     from team.config import SITUATIONS
 
     loaded: dict[Any, Any] = {}
     out: dict[str, Any] = {}
     for situation in SITUATIONS:
-        path = cfg.formation_path(situation)
+        eager = situation in EAGER_SITUATIONS
+        path = cfg.formation_path(situation) if situation in ("normal", "before_kick_off") \
+            else cfg.formations.get(situation)  # fmt: skip
+        if path is None:
+            out[situation] = None
+            continue
         if path not in loaded:
-            loaded[path] = formations.load(str(path))
-            loaded[path].positions((0.0, 0.0))  # build the positioner now (up to ~0.5 s)
+            if eager:
+                loaded[path] = formations.load(str(path))
+                loaded[path].positions((0.0, 0.0))  # build the positioner now (up to ~0.5 s)
+            else:
+                loaded[path] = LazyFormation(path)
         out[situation] = loaded[path]
     return out
 
 
-class Agent:
-    """Positioning agent of one player; ``decide(world)`` returns this cycle's commands.
+def positioning_only_from_env() -> bool:
+    """True when the environment asks for the no-kick formation test mode."""
+    return os.environ.get(POSITIONING_ENV, "") not in ("", "0", "false", "no")
 
-    ``formations`` maps situation ("before_kick_off", "normal", "offense", "defense", "setplay") to
-    objects with ``positions((x, y)) -> (11, 2)``; missing situations fall back to "normal".
+
+class Agent:
+    """The agent of one player; ``decide(world)`` returns this cycle's commands.
+
+    ``formations`` maps situation (see team.behaviors.situation: "before_kick_off", "normal", "offense",
+    "defense", "setplay", "setplay_our", ...) to objects with ``positions((x, y)) -> (11, 2)``; missing or
+    None situations fall back (situation.FALLBACK) to "normal".
     """
 
     def __init__(
@@ -161,6 +227,7 @@ class Agent:
         unum: int,
         goalie: bool = False,
         body: BodyParams = DEFAULT_BODY,
+        positioning_only: bool | None = None,
     ) -> None:
         if not 1 <= unum <= 11:
             raise ValueError(f"uniform number must be 1..11, got {unum}")
@@ -168,38 +235,61 @@ class Agent:
         self.row = unum - 1
         self.goalie = goalie
         self.body = body
+        self.positioning_only = positioning_only_from_env() if positioning_only is None else positioning_only
         self._p = body  # this cycle's movement parameters (the world model's, once known)
         self.normal = formations["normal"]
-        self.formations = {k: (v if v is not None else self.normal) for k, v in formations.items()}
+        self.formations = {k: v for k, v in formations.items() if v is not None}
         for formation in {id(f): f for f in self.formations.values()}.values():
-            formation.positions((0.0, 0.0))  # builds the positioner now, not in the first timed cycle
+            if not isinstance(formation, LazyFormation):
+                formation.positions((0.0, 0.0))  # builds the positioner now, not in the first timed cycle
         kick_off = self.formations.get("before_kick_off", self.normal)
-        kx, ky = kick_off.positions((0.0, 0.0))[self.row]
+        spots = kick_off.positions((0.0, 0.0))
+        kx, ky = spots[self.row]
         self.kick_off_home = (float(kx), float(ky))
+        field = [(math.hypot(float(p[0]), float(p[1])), i + 1) for i, p in enumerate(spots) if i != 0]
+        self.kick_off_taker = min(field)[1]
+        self.marker_rows = tuple(i for i, p in enumerate(spots) if i != 0 and float(p[0]) < MARKER_ROLE_X)
         self._cache_key: tuple[int, float, float] | None = None
         self._cache_target = (0.0, 0.0)
+        self._cache_all: Any = None
         self._scan = 1.0  # neck sweep direction while the ball is unknown
         self._moves_pending = 0  # cycles to wait for a sent move to show up in the world model
         self.last_ball = (0.0, 0.0)
+        self._mode = ""
+        self._mode_age = 0  # decisions since the play mode changed
+        self._catch_ban = 0  # cycles left of the catch ban
+        self._goalie_ball = False  # the current free kick follows our goalie's catch
+        self._last_touch_ours = False  # the last kick we saw was made by a teammate (back-pass rule)
+        self._prev_ball_vel = (0.0, 0.0)
+        self._cycle = 0
+        self.last_action = ""  # short tag of the last decision (logs and tests)
 
     # -- targets -------------------------------------------------------------------------------------
 
     def formation_for(self, kind: str, ours: bool | None, ball: tuple[float, float]) -> Any:
-        """Which formation to use in this situation (setplay/offense/defense fall back to normal)."""
+        """Positioning-only formation choice (kept for the formation test mode)."""
         if kind == "setplay":
             return self.formations.get("setplay", self.normal)
+        if kind == "kick_off":
+            return self.normal
         if ball[0] > 0.0:
             return self.formations.get("offense", self.normal)
         return self.formations.get("defense", self.normal)
 
     def target(self, formation: Any, ball: tuple[float, float]) -> tuple[float, float]:
         """This player's formation target for a ball position (cached while the ball stays put)."""
+        self._targets(formation, ball)
+        return self._cache_target
+
+    def _targets(self, formation: Any, ball: tuple[float, float]) -> Any:
         key = (id(formation), round(ball[0], 1), round(ball[1], 1))
         if key != self._cache_key:
-            tx, ty = formation.positions(ball)[self.row]
+            allp = formation.positions(ball)
+            tx, ty = allp[self.row]
             self._cache_key = key
+            self._cache_all = allp
             self._cache_target = (float(tx), float(ty))
-        return self._cache_target
+        return self._cache_all
 
     # -- commands ------------------------------------------------------------------------------------
 
@@ -223,12 +313,21 @@ class Agent:
                 want = v.neck + 60.0 * self._scan
             want = clamp(want, NECK_MIN, NECK_MAX)
         else:
-            ang = math.atan2(v.ball[1] - v.y, v.ball[0] - v.x) * RAD
+            bx, by = v.ball[0] + v.ball_vel[0], v.ball[1] + v.ball_vel[1]
+            ang = math.atan2(by - v.y - v.vy, bx - v.x - v.vx) * RAD
             want = clamp(normalize_angle(ang - body_after), NECK_MIN, NECK_MAX)
         delta = want - v.neck
         if abs(delta) < 1.0:
             return None
         return f"(turn_neck {_fmt(delta)})"
+
+    def _view_cmd(self, v: View) -> str | None:
+        """``(change_view W)`` when the wanted width differs: narrow near a known ball, normal otherwise."""
+        if self.positioning_only:
+            return None
+        near = v.ball is not None and math.hypot(v.ball[0] - v.x, v.ball[1] - v.y) < NARROW_DIST
+        want = "narrow" if near and v.ball_seen_ago <= 2 else "normal"
+        return None if want == v.view_width else f"(change_view {want})"
 
     def _body_after(self, v: View, cmd: str) -> float:
         if cmd.startswith("(turn "):
@@ -241,21 +340,44 @@ class Agent:
         return self.decide_view(view_of(world))
 
     def decide_view(self, v: View) -> list[str]:
-        """Pure decision on a View snapshot: [body command, optional (turn_neck A)]."""
+        """Pure decision on a View snapshot: [body command, optional (turn_neck A), optional change_view]."""
         self._p = v.params or self.body
+        self._cycle += 1
+        if self._catch_ban > 0:
+            self._catch_ban -= 1
         ball = v.ball if v.ball is not None else self.last_ball
         if v.ball is not None:
             self.last_ball = v.ball
+        if v.play_mode != self._mode:
+            base0, ours0 = sit.split(v.play_mode, v.side)
+            if base0 == "goalie_catch_ball":
+                self._goalie_ball = bool(ours0)
+            elif base0 != "free_kick" or not ours0:
+                self._goalie_ball = False
+            self._mode, self._mode_age = v.play_mode, 0
+        else:
+            self._mode_age += 1
         kind, ours = mode_kind(v.play_mode, v.side)
         if kind == "move":
             body_cmd, body_after = self._kick_off_position(v, bool(ours), ball)
         elif kind == "over":
             body_cmd, body_after = "(turn 0)", v.body
-        else:
+        elif self.positioning_only:
             self._moves_pending = 0
             body_cmd, body_after = self._position(v, kind, ours, ball)
+        else:
+            self._moves_pending = 0
+            body_cmd = self._play(v, ball)
+            body_after = self._body_after(v, body_cmd)
+        self._track_touch(v)
+        out = [body_cmd]
         neck = self._neck(v, body_after)
-        return [body_cmd, neck] if neck is not None else [body_cmd]
+        if neck is not None:
+            out.append(neck)
+        view = self._view_cmd(v)
+        if view is not None:
+            out.append(view)
+        return out
 
     def _kick_off_position(self, v: View, kicking: bool, ball: tuple[float, float]) -> tuple[str, float]:
         hx, hy = self.kick_off_home
@@ -280,13 +402,177 @@ class Agent:
             tx, ty = kick_off_spot(tx, ty, bool(ours))
         elif kind == "setplay" and ours is False:
             tx, ty = keep_out(tx, ty, ball[0], ball[1], SETPLAY_CLEARANCE)
-        cmd = move_to(
-            v.x, v.y, v.vx, v.vy, v.body, tx, ty,
-            stamina=v.stamina, effort=v.effort, p=self._p, tolerance=ARRIVE_TOLERANCE,
-        )  # fmt: skip
+        cmd = self._go(v, tx, ty)
         if cmd is None:
             return self._turn_to(v, ball[0], ball[1])
         return cmd, self._body_after(v, cmd)
+
+    # -- playing -------------------------------------------------------------------------------------
+
+    def _go(self, v: View, tx: float, ty: float, tolerance: float = ARRIVE_TOLERANCE,
+            sprint: bool = False) -> str | None:
+        return move_to(
+            v.x, v.y, v.vx, v.vy, v.body, tx, ty,
+            stamina=v.stamina, effort=v.effort, p=self._p, tolerance=tolerance, sprint=sprint,
+        )  # fmt: skip
+
+    def _go_or_face(self, v: View, tx: float, ty: float, ball: tuple[float, float], tag: str,
+                    sprint: bool = False) -> str:
+        cmd = self._go(v, tx, ty, sprint=sprint)
+        self.last_action = tag
+        if cmd is None:
+            return self._turn_to(v, ball[0], ball[1])[0]
+        return cmd
+
+    def _track_touch(self, v: View) -> None:
+        """Remember whether the last kick (a jump of the ball velocity) came from a teammate (back-pass)."""
+        if v.ball is None:
+            return
+        pvx, pvy = self._prev_ball_vel
+        self._prev_ball_vel = v.ball_vel
+        ex, ey = pvx * BALL_DECAY, pvy * BALL_DECAY
+        if math.hypot(v.ball_vel[0] - ex, v.ball_vel[1] - ey) < 0.3:
+            return
+        bx, by = v.ball
+        best_mate = min((math.hypot(t.x - bx, t.y - by) for t in v.teammates), default=math.inf)
+        best_opp = min((math.hypot(t.x - bx, t.y - by) for t in v.opponents), default=math.inf)
+        if self.goalie and math.hypot(v.x - bx, v.y - by) < 2.0:
+            self._last_touch_ours = False  # our own touch (a punch or a kick)
+        else:
+            self._last_touch_ours = best_mate < best_opp and best_mate < 3.0
+
+    def _play(self, v: View, ball: tuple[float, float]) -> str:
+        base, ours = sit.split(v.play_mode, v.side)
+        kind = sit.kind_of(base)
+        mode = sit.normalised(v.play_mode, v.side)
+        me = (v.x, v.y, v.vx, v.vy, v.body)
+        p = self._p
+        kickable = p.kickable_area
+        dist = math.hypot(ball[0] - v.x, ball[1] - v.y)
+        known = v.ball is not None
+        if not known:
+            # ball lost: turn on the spot (the neck scans as well) unless far from our place
+            self.last_action = "search"
+            tx, ty = self.target(sit.resolve(self.formations, "normal"), ball)
+            if math.hypot(tx - v.x, ty - v.y) > 5.0:
+                return self._go_or_face(v, tx, ty, ball, "search")
+            return "(turn 60)"
+        if kind == "pause":
+            return self._positioning(v, ball, base, ours, our_ball=not ours)
+        if kind == "penalty":
+            return self._penalty(v, ball, base, ours, dist, mode)
+        # the goalie catches in play_on
+        if self.goalie and kind == "play" and self._catch_ban == 0 and not self._last_touch_ours \
+                and gk.in_our_area(ball[0], ball[1], 0.3):  # fmt: skip
+            d = gk.catch_dir(v.x, v.y, v.body, ball)
+            if d is not None:
+                self._catch_ban = gk.CATCH_BAN
+                self.last_action = "catch"
+                return f"(catch {_fmt(d)})"
+        if kind in ("setplay", "kick_off"):
+            if ours:
+                return self._our_restart(v, ball, base, dist, mode)
+            return self._positioning(v, ball, base, ours, our_ball=False)
+        # play_on / drop_ball
+        if dist <= kickable:
+            return self._with_ball(v, ball, mode, single=False)
+        r = nb.race(ball, v.ball_vel, me, p, v.effort, v.teammates, v.opponents)
+        chaser = nb.i_chase(r, self.unum)
+        if self.goalie and chaser:
+            n = min(r.me, 40)
+            fx = ball[0] + v.ball_vel[0] * (1 - BALL_DECAY**n) / (1 - BALL_DECAY)
+            fy = ball[1] + v.ball_vel[1] * (1 - BALL_DECAY**n) / (1 - BALL_DECAY)
+            chaser = gk.in_our_area(fx, fy, -1.0) and r.me <= r.opp + 2
+        if chaser:
+            cmd = nb.chase(ball, v.ball_vel, me, p, v.effort)
+            self.last_action = "chase"
+            if cmd is not None:
+                return cmd
+            return self._go_or_face(v, ball[0], ball[1], ball, "chase", sprint=True)
+        if not self.goalie and r.opp <= r.me:
+            tk = nb.tackle_command(v.x, v.y, v.body, ball, v.opponents, kickable, we_first=False)
+            if tk is not None:
+                self.last_action = "tackle"
+                return tk
+        return self._positioning(v, ball, base, ours, our_ball=r.our_ball)
+
+    def _with_ball(self, v: View, ball: tuple[float, float], mode: str, single: bool) -> str:
+        snap = wb.snapshot(v.x, v.y, v.vx, v.vy, v.body, ball, v.ball_vel, v.teammates, v.opponents, mode,
+                           self.unum, self._p, self.goalie)
+        action = wb.choose(snap)
+        self.last_action = action.kind
+        if action.score <= -1.0 and action.kind == "hold":
+            return wb.clear_kick(v.x, v.y, v.body, ball, v.ball_vel, self._p, v.vx, v.vy)
+        return wb.kick_for(action, v.x, v.y, v.vx, v.vy, v.body, ball, v.ball_vel, self._p, single)
+
+    def _our_restart(self, v: View, ball: tuple[float, float], base: str, dist: float, mode: str) -> str:
+        goalie_ball = self._goalie_ball and base == "free_kick"
+        taker = sp.is_taker(base, self.unum, self.goalie, dist, v.teammates, ball, self.kick_off_taker,
+                            goalie_ball)
+        if not taker:
+            return self._positioning(v, ball, base, True, our_ball=True)
+        if dist <= self._p.kickable_area:
+            if self._mode_age < sp.wait_cycles(base) and self._mode_age < sp.LATEST:
+                self.last_action = "wait"
+                return self._turn_to(v, 52.5, 0.0)[0] if not goalie_ball else "(turn 0)"
+            return self._with_ball(v, ball, mode, single=True)
+        cmd = nb.chase(ball, (0.0, 0.0), (v.x, v.y, v.vx, v.vy, v.body), self._p, v.effort)
+        self.last_action = "to_ball"
+        if cmd is not None:
+            return cmd
+        return self._go_or_face(v, ball[0], ball[1], ball, "to_ball", sprint=True)
+
+    def _penalty(self, v: View, ball: tuple[float, float], base: str, ours: bool | None, dist: float,
+                 mode: str) -> str:
+        """Shoot-out: our taker (nearest) dribbles and shoots; their turn: our goalie guards its line."""
+        if ours and not self.goalie and base in ("penalty_ready", "penalty_taken"):
+            if dist <= self._p.kickable_area:
+                return self._with_ball(v, ball, "play_on", single=False)
+            if sp.is_taker("free_kick", self.unum, False, dist, v.teammates, ball, 0, False):
+                cmd = nb.chase(ball, v.ball_vel, (v.x, v.y, v.vx, v.vy, v.body), self._p, v.effort)
+                if cmd is not None:
+                    self.last_action = "chase"
+                    return cmd
+        if self.goalie and not ours:
+            if dist <= self._p.kickable_area * 1.1:
+                d = gk.catch_dir(v.x, v.y, v.body, ball)
+                if d is not None and self._catch_ban == 0:
+                    self._catch_ban = gk.CATCH_BAN
+                    return f"(catch {_fmt(d)})"
+            gx, gy = gk.guard_point(ball)
+            return self._go_or_face(v, gx, gy, ball, "guard")
+        self.last_action = "wait"
+        return self._turn_to(v, ball[0], ball[1])[0]
+
+    def _positioning(self, v: View, ball: tuple[float, float], base: str, ours: bool | None,
+                     our_ball: bool) -> str:
+        bp = predict_ball(ball, v.ball_vel)
+        situation = sit.formation_situation(base, ours, our_ball, self._goalie_ball)
+        formation = sit.resolve(self.formations, situation)
+        targets = self._targets(formation, bp)
+        tx, ty = self._cache_target
+        kind = sit.kind_of(base)
+        if self.goalie:
+            if kind == "setplay" and ours:
+                tx, ty = clamp(tx, *GOALIE_X), clamp(ty, *GOALIE_Y)
+            else:
+                tx, ty = gk.guard_point(bp)
+            return self._go_or_face(v, tx, ty, ball, "guard")
+        tag = "formation"
+        if kind == "kick_off":
+            tx, ty = kick_off_spot(tx, ty, bool(ours))
+        else:
+            if not our_ball and self.row in self.marker_rows and bp[0] < 10.0:
+                marks = nb.assign_marks(targets, self.marker_rows, v.opponents, bp)
+                if self.row in marks:
+                    tx, ty = marks[self.row]
+                    tag = "mark"
+            if kind in ("setplay", "pause") and not ours:
+                tx, ty = sp.keep_clear(tx, ty, ball, base)
+            if base not in ("goal_kick", "kick_in", "corner_kick") or not ours:
+                tx, ty = nb.offside_cap(tx, ty, v.opponents, bp[0])
+        tx, ty = clamp(tx, -52.0, 52.0), clamp(ty, -33.5, 33.5)
+        return self._go_or_face(v, tx, ty, ball, tag)
 
 
 __all__ = ["DEG", "Agent", "View", "kick_off_spot", "load_formations", "mode_kind", "predict_ball", "view_of"]

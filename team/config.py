@@ -14,8 +14,10 @@ from typing import Any
 import yaml
 
 #: Game situations a formation file can be given for; ``normal`` (play_on) and ``before_kick_off`` are
-#: required, the others fall back to ``normal`` when left empty.
-SITUATIONS = ("before_kick_off", "normal", "offense", "defense", "setplay")
+#: required, the others fall back to ``normal`` when left empty (the agent first tries the more general
+#: situation, team.behaviors.situation.FALLBACK: e.g. kick_in_our -> setplay_our -> setplay -> normal).
+SITUATIONS = ("before_kick_off", "normal", "offense", "defense", "setplay", "setplay_our", "setplay_their",
+              "kick_in_our", "kick_in_their", "goal_kick_our", "goal_kick_their", "goalie_catch_our")
 REQUIRED_SITUATIONS = ("before_kick_off", "normal")
 TEAM_NAME_RE = re.compile(r"^[A-Za-z0-9_+-]{1,15}$")
 VERSIONS = (18, 19)

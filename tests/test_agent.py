@@ -34,9 +34,10 @@ class LinearFormation:
         return self.home + self.gain * np.asarray(ball, dtype=float)
 
 
-def make_agent(unum: int, goalie: bool = False, gain: float = 0.5) -> Agent:
+def make_agent(unum: int, goalie: bool = False, gain: float = 0.5, positioning_only: bool = True) -> Agent:
+    """The positioning tests run the formation test mode (nobody kicks or chases)."""
     forms = {"before_kick_off": LinearFormation(HOME, 0.0), "normal": LinearFormation(HOME, gain)}
-    return Agent(forms, unum=unum, goalie=goalie)
+    return Agent(forms, unum=unum, goalie=goalie, positioning_only=positioning_only)
 
 
 def view(**kw: object) -> View:

@@ -15,7 +15,8 @@ from formations.model import PITCH_HALF_LENGTH, PITCH_HALF_WIDTH
 
 ROOT = Path(__file__).resolve().parent.parent
 CONF = ROOT / "conf" / "formations"
-DYNAMIC = ("normal", "offense", "defense")
+DYNAMIC = ("normal", "offense", "defense", "setplay-our", "setplay-their", "kick-in-our", "kick-in-their",
+           "goal-kick-our", "goal-kick-their", "goalie-catch-our")
 CIRCLE = 9.15
 
 
@@ -76,6 +77,8 @@ def test_shape_rules_hold_in_every_sample(dyn) -> None:  # type: ignore[no-untyp
 def test_styles_differ_in_depth() -> None:
     depth = {n: io.load(CONF / f"{n}.yaml").players[:, 1:, 0].mean() for n in DYNAMIC}
     assert depth["defense"] < depth["normal"] < depth["offense"]
+    assert depth["setplay-their"] < depth["normal"] < depth["setplay-our"]
+    assert depth["goal-kick-their"] < depth["defense"] and depth["goal-kick-our"] > depth["offense"]
 
 
 def test_before_kick_off_is_legal_for_both_kick_offs() -> None:

@@ -1,0 +1,60 @@
+"""Set plays: who takes our restart, when he kicks, and where the others may stand in theirs.
+
+The taker is the field player nearest the ball (teammates from the world model, ties to the lower uniform
+number); our goal kicks and the free kick after a goalie catch are the goalie's. The kick-off taker is fixed
+by role: the player whose kick-off spot is nearest the centre. The taker waits WAIT cycles (teammates take
+their places) but always kicks by LATEST, well before the server's drop_ball_time (100 cycles).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from typing import Any
+
+WAIT = {"kick_off": 5, "goal_kick": 15, "free_kick": 15, "kick_in": 15, "corner_kick": 15,
+        "indirect_free_kick": 15}
+LATEST = 60  # cycles after the restart began: kick whatever the situation
+CLEARANCE = 9.15 + 0.85  # m from the ball at their set plays (the server pushes to 9.15)
+TAKER_TIE = 0.5  # m: teammates this much nearer than us take it
+
+
+def wait_cycles(base: str) -> int:
+    """Cycles the taker waits at the ball before kicking."""
+    return WAIT.get(base, 10)
+
+
+def is_taker(base: str, unum: int, goalie: bool, my_dist: float, mates: Sequence[Any],
+             ball: tuple[float, float], kick_off_taker: int, goalie_ball: bool) -> bool:
+    """Do we take this restart of ours?"""
+    if base == "kick_off":
+        return unum == kick_off_taker
+    if base == "goal_kick" or goalie_ball:
+        return goalie
+    if goalie:
+        return False
+    for t in mates:
+        if t.goalie or t.conf < 0.3:
+            continue
+        d = math.hypot(t.x - ball[0], t.y - ball[1])
+        if d < my_dist - TAKER_TIE or (abs(d - my_dist) <= TAKER_TIE and 0 < t.unum < unum):
+            return False
+    return True
+
+
+def keep_clear(tx: float, ty: float, ball: tuple[float, float], base: str) -> tuple[float, float]:
+    """Target moved out of the 9.15 m circle around the ball (out of their area at their goal kick)."""
+    bx, by = ball
+    if base == "goal_kick":  # their goal kick: stay out of their penalty area
+        if tx > 52.5 - 16.5 - 1.0 and abs(ty) < 20.16 + 1.0:
+            tx = 52.5 - 16.5 - 1.5
+        return (tx, ty)
+    dx, dy = tx - bx, ty - by
+    d = math.hypot(dx, dy)
+    if d >= CLEARANCE:
+        return (tx, ty)
+    if d < 1e-6:
+        dx, dy, d = -1.0, 0.0, 1.0
+    # push towards our own goal side of the ball so that we block the way to goal
+    nx, ny = bx + dx / d * CLEARANCE, by + dy / d * CLEARANCE
+    return (max(-52.0, min(52.0, nx)), max(-33.5, min(33.5, ny)))

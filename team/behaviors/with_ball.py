@@ -1,0 +1,66 @@
+"""Play with the ball: the tactics choose the action (team.tactics.decide_with_ball), the kick planner turns
+it into this cycle's kick (1-3 kicks in play, exactly one in our restarts, where a second touch is a fault).
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+from collections.abc import Sequence
+from typing import Any
+
+from team.geometry import RAD, normalize_angle
+from team.skills.kick import kick_command, kick_params, plan_kick, stop_ball
+from team.tactics import Action, Snapshot, decide_with_ball
+from team.tactics.reach import skill_intercept
+
+log = logging.getLogger(__name__)
+
+THEIR_GOAL = (52.5, 0.0)
+
+
+def snapshot(x: float, y: float, vx: float, vy: float, body: float, ball: tuple[float, float],
+             ball_vel: tuple[float, float], mates: Sequence[Any], opps: Sequence[Any], play_mode: str,
+             unum: int, params: Any, goalie: bool) -> Snapshot:
+    """The tactics' Snapshot of our view (own type = id 0 in ``types``)."""
+    return Snapshot(x=x, y=y, vx=vx, vy=vy, body=body, ball_x=ball[0], ball_y=ball[1], ball_vx=ball_vel[0],
+                    ball_vy=ball_vel[1], teammates=tuple(mates), opponents=tuple(opps), play_mode=play_mode,
+                    unum=unum, ptype=0, types={0: params}, goalie=goalie)
+
+
+def choose(snap: Snapshot) -> Action:
+    """The best action for the snapshot (the skills' interception model as reach model)."""
+    return decide_with_ball(snap, skill_intercept(snap))
+
+
+def kick_for(action: Action, x: float, y: float, vx: float, vy: float, body: float, ball: tuple[float, float],
+             ball_vel: tuple[float, float], params: Any, single: bool) -> str:
+    """This cycle's command carrying out ``action`` (a kick; for a hold: stop the ball or face their goal)."""
+    kp = kick_params(params)
+    rel = (ball[0] - x, ball[1] - y)
+    if action.kind == "hold" or action.speed <= 0.0:
+        if math.hypot(*ball_vel) > 0.05:
+            k = stop_ball(rel, ball_vel, body, kp)
+            if k is not None:
+                return k
+        want = math.atan2(THEIR_GOAL[1] - y, THEIR_GOAL[0] - x) * RAD
+        d = normalize_angle(want - body)
+        return "(turn 0)" if abs(d) < 5.0 else f"(turn {round(d, 1):g})"
+    plan = plan_kick(rel, ball_vel, body, action.direction, min(action.speed, kp.speed_max), kp,
+                     player_vel=(vx, vy), max_kicks=1 if single else 3)
+    if plan is None:  # not kickable after all: a plain full kick along the direction
+        d = normalize_angle(action.direction - body)
+        return kick_command(100.0, d)
+    return plan.command
+
+
+def clear_kick(x: float, y: float, body: float, ball: tuple[float, float], ball_vel: tuple[float, float],
+               params: Any, vx: float = 0.0, vy: float = 0.0) -> str:
+    """A hard single kick towards their half, away from our goal (the fallback when nothing else works)."""
+    kp = kick_params(params)
+    ang = math.atan2(-ball[1] * 0.3, 52.5 - ball[0]) * RAD
+    plan = plan_kick((ball[0] - x, ball[1] - y), ball_vel, body, ang, kp.speed_max, kp, player_vel=(vx, vy),
+                     max_kicks=1)
+    if plan is None:
+        return kick_command(100.0, normalize_angle(ang - body))
+    return plan.command

@@ -1,0 +1,132 @@
+"""Play without the ball: who reaches the ball first, chasing it, marking, the offside cap, tackling.
+
+Reach times come from team.skills.intercept for everyone (own type and effort for us, the default type for
+the others, a slightly longer reach for opponents). Pure functions on plain numbers and PlayerInfo tuples.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from typing import Any, NamedTuple
+
+from team.skills import intercept as ic
+from team.tactics.mark import danger, mark_point
+from team.tactics.offside import cap_at_offside, offside_line_for_us
+from team.tactics.tackle import danger_at, tackle_probability, tackle_worth_it
+
+MIN_CONF = 0.3  # teammates/opponents with a lower track confidence are ignored for the race
+REACH_HORIZON = 60  # cycles searched for teammates/opponents
+MARK_RADIUS = 12.0  # m around a defender's formation target in which he looks for an opponent to mark
+MARK_DIST = 1.5
+OFFSIDE_MARGIN = 1.0
+TACKLE_DIST = 2.0
+
+
+class Race(NamedTuple):
+    """Reach cycles of the ball: ours (self), the best teammate's and the best opponent's (NEVER if none)."""
+
+    me: int
+    mate: int
+    opp: int
+    mate_unum: int
+
+    @property
+    def our_ball(self) -> bool:
+        """Our side gets there first (ties count as theirs: the safe assumption)."""
+        return min(self.me, self.mate) < self.opp
+
+
+def race(ball: tuple[float, float], vel: tuple[float, float], me: tuple[float, float, float, float, float],
+         params: Any, effort: float, mates: Sequence[Any], opps: Sequence[Any]) -> Race:
+    """Reach cycles of the ball for self (x, y, vx, vy, body), the teammates and the opponents."""
+    mm = ic.move_model(params, effort)
+    x, y, vx, vy, body = me
+    mine = ic.intercept_cycle(ball, vel, (x, y), (vx, vy), body, mm, margin=ic.SELF_MARGIN,
+                              max_cycle=ic.MAX_CYCLE)
+    best_mate, unum = ic.NEVER, 0
+    horizon = min(REACH_HORIZON, mine + 2)
+    for t in mates:
+        if t.conf < MIN_CONF:
+            continue
+        n = ic.intercept_cycle(ball, vel, (t.x, t.y), (t.vx, t.vy), t.body, ic.DEFAULT_MODEL,
+                               max_cycle=min(horizon, best_mate))
+        if n < best_mate:
+            best_mate, unum = n, t.unum
+    best_opp = ic.NEVER
+    horizon = REACH_HORIZON
+    for t in opps:
+        if t.conf < MIN_CONF:
+            continue
+        n = ic.intercept_cycle(ball, vel, (t.x, t.y), (t.vx, t.vy), t.body, ic.DEFAULT_MODEL,
+                               margin=ic.OPPONENT_MARGIN, max_cycle=min(horizon, best_opp))
+        if n < best_opp:
+            best_opp = n
+    return Race(mine, best_mate, best_opp, unum)
+
+
+def i_chase(r: Race, unum: int) -> bool:
+    """True when we should go for the ball: no teammate is faster (a tie goes to the lower unum)."""
+    if r.me >= ic.NEVER:
+        return False
+    if r.mate == 0 and r.me > 0:
+        return False  # a teammate has it at his feet
+    if r.me < r.mate:
+        return True
+    return r.me == r.mate and (r.mate_unum == 0 or unum < r.mate_unum)
+
+
+def chase(ball: tuple[float, float], vel: tuple[float, float], me: tuple[float, float, float, float, float],
+          params: Any, effort: float) -> str | None:
+    """The chase command (turn or dash) toward the interception point; None when in reach or unreachable."""
+    x, y, vx, vy, body = me
+    return ic.chase_command(ball, vel, (x, y), (vx, vy), body, ic.move_model(params, effort),
+                            margin=ic.SELF_MARGIN)
+
+
+def offside_cap(tx: float, ty: float, opps: Sequence[Any], ball_x: float) -> tuple[float, float]:
+    """A waiting target moved back behind our offside line (from the opponents we know and the ball)."""
+    line = offside_line_for_us([o.x for o in opps if o.conf >= MIN_CONF], ball_x)
+    return cap_at_offside(tx, ty, line, OFFSIDE_MARGIN)
+
+
+def assign_marks(targets: Sequence[tuple[float, float]], markers: Sequence[int], opps: Sequence[Any],
+                 ball: tuple[float, float]) -> dict[int, tuple[float, float]]:
+    """Greedy marking: each marker row (in order) takes the most dangerous free opponent within MARK_RADIUS of
+    its formation target and goes goal-side of him. Every player computes the same assignment."""
+    taken: set[int] = set()
+    out: dict[int, tuple[float, float]] = {}
+    for row in markers:
+        tx, ty = targets[row]
+        best = None
+        for i, o in enumerate(opps):
+            if i in taken or o.conf < MIN_CONF or o.goalie:
+                continue
+            d = math.hypot(o.x - tx, o.y - ty)
+            if d > MARK_RADIUS or o.x > ball[0] + 10.0:
+                continue
+            score = danger(o.x, o.y, ball[0], ball[1]) - 0.01 * d
+            if best is None or score > best[0]:
+                best = (score, i, o)
+        if best is not None:
+            taken.add(best[1])
+            out[row] = mark_point(best[2].x, best[2].y, MARK_DIST)
+    return out
+
+
+def tackle_command(x: float, y: float, body: float, ball: tuple[float, float], opps: Sequence[Any],
+                   kickable: float, we_first: bool) -> str | None:
+    """`(tackle D)` pushing the ball towards their goal when an opponent controls it and it is worth it."""
+    bx, by = ball
+    if math.hypot(bx - x, by - y) > TACKLE_DIST:
+        return None
+    p = tackle_probability(x, y, body, bx, by)
+    if p <= 0.0:
+        return None
+    theirs = min((math.hypot(bx - o.x, by - o.y) for o in opps if o.conf >= MIN_CONF), default=math.inf)
+    if not tackle_worth_it(p, theirs <= kickable + 0.2, we_first, danger_at(bx, by)):
+        return None
+    want = math.degrees(math.atan2(-by, 52.5 - bx)) - body
+    want = (want + 180.0) % 360.0 - 180.0
+    want = max(-90.0, min(90.0, want))
+    return f"(tackle {round(want):d})"
