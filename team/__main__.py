@@ -5,6 +5,11 @@ launcher tells them to (a line on their stdin), so the goalie gets uniform numbe
 Each child answers with one stdout line: ``ready``, then ``connected SIDE UNUM``. The launcher reports
 the first failure in one line (server not running, team full, ...), and stops all children on Ctrl-C,
 SIGTERM, or once they have all left because the server went away.
+
+With ``--coach`` (the default) it also starts the online coach (``team.coach``) together with the players:
+the coach joins once the goalie is in (the server wants a player first) and substitutes the heterogeneous
+types right after the 11th player connected, before the kick-off. A coach failure is reported in one line
+and the team plays on without it.
 """
 
 from __future__ import annotations
@@ -76,6 +81,24 @@ def player_command(args: argparse.Namespace, unum: int) -> list[str]:
     return cmd
 
 
+def coach_command(args: argparse.Namespace) -> list[str]:
+    """argv of the online coach process (``--coach-port`` defaults to the player port + 2)."""
+    level = (
+        args.log_level if str(args.log_level).upper() == "DEBUG" else ("INFO" if args.log_dir else "WARNING")
+    )
+    cmd = [
+        sys.executable, "-m", "team.coach",
+        "--host", args.host, "--port", str(args.coach_port), "--team", args.team,
+        "--config", str(args.config), "--version", str(args.version), "--connect-on-stdin",
+        "--log-level", level,
+    ]  # fmt: skip
+    if args.formation_dir:
+        cmd += ["--formation-dir", str(args.formation_dir)]
+    if args.log_dir:
+        cmd += ["--log-dir", str(args.log_dir)]
+    return cmd
+
+
 def _read_lines(sel: selectors.DefaultSelector, timeout: float, forward: bool = False) -> None:
     """Collect complete stdout/stderr lines of children (waits up to ``timeout``).
 
@@ -126,6 +149,40 @@ def _wait_line(child: _Child, prefix: str, sel: selectors.DefaultSelector, timeo
         _read_lines(sel, min(left, 0.1))
 
 
+class _CoachFailed(Exception):
+    """The coach died or did not answer; the message is its one-line reason."""
+
+
+def _coach_wait(coach: _Child, prefix: str, sel: selectors.DefaultSelector, timeout: float) -> str:
+    """The coach's next stdout line starting with ``prefix``; _CoachFailed if it exits or stalls first."""
+    deadline = time.monotonic() + timeout
+    while True:
+        for i, line in enumerate(coach.lines):
+            if line.startswith(prefix):
+                del coach.lines[: i + 1]
+                return line
+        if coach.proc.poll() is not None:
+            _read_lines(sel, 0.05)
+            if any(ln.startswith(prefix) for ln in coach.lines):
+                continue
+            reason = re.sub(r"^coach: ", "", coach.stderr_tail()) or f"exit status {coach.proc.returncode}"
+            raise _CoachFailed(reason)
+        left = deadline - time.monotonic()
+        if left <= 0:
+            raise _CoachFailed(f"no '{prefix}' within {timeout:.0f} s")
+        _read_lines(sel, min(left, 0.1))
+
+
+def _coach_say(coach: _Child, line: str) -> None:
+    """Send one line to the coach's stdin; _CoachFailed if it has gone."""
+    try:
+        assert coach.proc.stdin is not None
+        coach.proc.stdin.write(line.encode() + b"\n")
+        coach.proc.stdin.flush()
+    except (BrokenPipeError, OSError):
+        raise _CoachFailed(f"exited ({coach.stderr_tail() or coach.proc.poll()})") from None
+
+
 def stop_children(children: list[_Child], grace: float = 3.0) -> None:
     """Ask every child to leave (SIGINT: it sends (bye)), then TERM/KILL what is left."""
     for sig in (signal.SIGINT, signal.SIGTERM, signal.SIGKILL):
@@ -141,38 +198,59 @@ def stop_children(children: list[_Child], grace: float = 3.0) -> None:
                 c.proc.wait(timeout=max(0.01, deadline - time.monotonic()))
 
 
+def _spawn(
+    cmd: list[str], unum_hint: int, stderr_path: Path | None, sel: selectors.DefaultSelector
+) -> _Child:
+    """Start one child with piped stdin/stdout (stderr to ``stderr_path`` or a pipe) and watch its output."""
+    err = open(stderr_path, "wb") if stderr_path else subprocess.PIPE  # noqa: SIM115
+    try:
+        proc = subprocess.Popen(cmd, stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=err)
+    finally:
+        if stderr_path:
+            err.close()  # type: ignore[union-attr]
+    child = _Child(unum_hint, proc, stderr_path=stderr_path)
+    sel.register(proc.stdout, selectors.EVENT_READ, (child, "out"))  # type: ignore[arg-type]
+    if proc.stderr is not None:
+        sel.register(proc.stderr, selectors.EVENT_READ, (child, "err"))
+    return child
+
+
 def run_team(args: argparse.Namespace) -> int:
-    """Start, connect and supervise the 11 players; returns the exit status."""
+    """Start, connect and supervise the 11 players (and the coach); returns the exit status."""
     log_dir = Path(args.log_dir) if args.log_dir else None
     if log_dir is not None:
         log_dir.mkdir(parents=True, exist_ok=True)
     err_dir = log_dir if log_dir is not None else None
     children: list[_Child] = []
+    coach: _Child | None = None
     sel = selectors.DefaultSelector()
 
     def on_signal(signum: int, frame: object) -> None:
         raise _Stop()
+
+    def coach_failed(exc: _CoachFailed) -> None:
+        nonlocal coach
+        print(f"{args.team}: coach: {exc} (playing without the coach)", file=sys.stderr, flush=True)
+        if coach is not None:
+            stop_children([coach])
+        coach = None
 
     old = {s: signal.signal(s, on_signal) for s in (signal.SIGTERM, signal.SIGINT)}
     status = 0
     try:
         for unum in range(1, N_PLAYERS + 1):
             stderr_path = (err_dir / f"{args.team}-{unum}.err") if err_dir else None
-            err = open(stderr_path, "wb") if stderr_path else subprocess.PIPE  # noqa: SIM115
-            try:
-                proc = subprocess.Popen(
-                    player_command(args, unum), stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=err,
-                )  # fmt: skip
-            finally:
-                if stderr_path:
-                    err.close()  # type: ignore[union-attr]
-            child = _Child(unum, proc, stderr_path=stderr_path)
-            children.append(child)
-            sel.register(proc.stdout, selectors.EVENT_READ, (child, "out"))  # type: ignore[arg-type]
-            if proc.stderr is not None:
-                sel.register(proc.stderr, selectors.EVENT_READ, (child, "err"))
+            children.append(_spawn(player_command(args, unum), unum, stderr_path, sel))
+        if args.coach:
+            stderr_path = (err_dir / f"{args.team}-coach.err") if err_dir else None
+            coach = _spawn(coach_command(args), 0, stderr_path, sel)
         for child in children:
             _wait_line(child, "ready", sel, args.start_timeout)
+        if coach is not None:
+            try:
+                _coach_wait(coach, "ready", sel, args.start_timeout)
+            except _CoachFailed as exc:
+                coach_failed(exc)
         side = "?"
         for child in children:
             assert child.proc.stdin is not None
@@ -181,12 +259,25 @@ def run_team(args: argparse.Namespace) -> int:
             line = _wait_line(child, "connected", sel, args.connect_timeout)
             parts = line.split()
             side = parts[1] if len(parts) > 1 else side
+            if child is children[0] and coach is not None:  # the server takes a coach once a player is in
+                try:
+                    _coach_say(coach, "connect")
+                except _CoachFailed as exc:
+                    coach_failed(exc)
         print(
             f"{args.team}: {N_PLAYERS} players connected on side {side} of {args.host}:{args.port}",
             flush=True,
         )
+        if coach is not None:
+            try:
+                _coach_wait(coach, "connected", sel, args.connect_timeout)
+                _coach_say(coach, "go")
+                line = _coach_wait(coach, "assigned", sel, args.connect_timeout)
+                print(f"{args.team}: coach {line}", flush=True)
+            except _CoachFailed as exc:
+                coach_failed(exc)
         # supervise: the players leave by themselves when the server goes away
-        for c in children:  # what the players said while connecting (warnings) is shown now
+        for c in [*children, *([coach] if coach else [])]:  # what they said while connecting (warnings)
             for line in c.err_lines:
                 print(line, file=sys.stderr)
         while any(c.proc.poll() is None for c in children):
@@ -211,7 +302,7 @@ def run_team(args: argparse.Namespace) -> int:
     finally:
         for s, h in old.items():
             signal.signal(s, h)
-        stop_children(children)
+        stop_children([*children, *([coach] if coach else [])])
         sel.close()
     return status
 
@@ -237,6 +328,10 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("--log-level", default="WARNING", help="players' logging level (default WARNING)")
     s.add_argument("--start-timeout", type=float, default=60.0, help="seconds for the players to start up")
     s.add_argument("--connect-timeout", type=float, default=10.0, help="seconds for each player to connect")
+    s.add_argument("--coach", action=argparse.BooleanOptionalAction, default=True,
+                   help="start the online coach that sets the player types (default: on)")  # fmt: skip
+    s.add_argument("--coach-port", type=int, default=None,
+                   help="server online-coach port, server::olcoach_port (default: --port + 2)")  # fmt: skip
     return p
 
 
@@ -253,6 +348,7 @@ def main(argv: list[str] | None = None) -> int:
     args.team = args.team or cfg.team
     args.version = args.version or cfg.version
     args.synch = cfg.synch if args.synch is None else args.synch
+    args.coach_port = args.coach_port or args.port + 2
     from team.config import TEAM_NAME_RE
 
     if not TEAM_NAME_RE.match(args.team):

@@ -1,0 +1,137 @@
+"""Live: the launcher's online coach on a real rcssserver sets every player's type before the kick-off.
+
+Oracles: the server's own game log (the player types it records in every show frame after the kick-off and
+the player_type headers), its text log (the coach's commands with their game time) and its console (no
+automatic re-assignment at the kick-off); the expected assignment is recomputed from the rcg's headers.
+"""
+
+from __future__ import annotations
+
+import re
+import socket
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+from live_support import formation_dir, processes_mentioning
+
+import formations
+from team.hetero import assign_types
+from team.messages import PlayerTypeMsg
+from team.params import PlayerType
+from team.server import LocalServer, free_udp_port_block, server_args
+
+pytestmark = pytest.mark.live
+
+
+def trainer_start(port: int) -> None:
+    """Kick off through the trainer port (server::coach_w_referee=1): ``(init (version 19))``, ``(start)``."""
+    s = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+    s.settimeout(5.0)
+    try:
+        s.sendto(b"(init (version 19))\x00", ("127.0.0.1", port))
+        reply, addr = s.recvfrom(65536)
+        assert reply.startswith(b"(init ok)"), reply
+        s.sendto(b"(start)\x00", addr)
+        deadline = time.monotonic() + 5.0
+        while time.monotonic() < deadline:
+            data, _ = s.recvfrom(65536)
+            if data.startswith(b"(ok start)"):
+                return
+        raise AssertionError("the trainer's (start) was not acknowledged")
+    finally:
+        s.close()
+
+
+def read_until(proc: subprocess.Popen, pattern: str, timeout: float) -> str:
+    deadline = time.monotonic() + timeout
+    assert proc.stdout is not None
+    seen = []
+    while time.monotonic() < deadline:
+        line = proc.stdout.readline()
+        seen.append(line)
+        if re.search(pattern, line):
+            return line
+        if not line and proc.poll() is not None:
+            break
+    raise AssertionError(f"no line matching {pattern!r}; saw {seen}, status {proc.poll()}")
+
+
+def test_coach_sets_the_assigned_types_before_the_kick_off(rcssserver: str, tmp_path: Path) -> None:
+    from team.replay.rcg import read_rcg, slot_index
+
+    fdir = formation_dir(tmp_path)
+    port = free_udp_port_block(3)
+    logs = tmp_path / "server"
+    logs.mkdir()
+    team_logs = tmp_path / "logs"
+    args = server_args(port, str(logs), cycles=20, synch=True, connect_wait=100000,
+                       extra=("server::coach_w_referee=1",))  # fmt: skip
+    with LocalServer(rcssserver, args, port, str(tmp_path)) as server:
+        team = subprocess.Popen(
+            [sys.executable, "-m", "team", "start", "--host", "127.0.0.1", "--port", str(port),
+             "--team", "DelaunayFC", "--synch", "--formation-dir", str(fdir), "--log-dir", str(team_logs)],
+            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+        )  # fmt: skip
+        try:
+            read_until(team, r"11 players connected", 120)
+            line = read_until(team, r"coach assigned", 30)
+            trainer_start(port + 1)
+            assert server.wait(60) is not None, "the half did not end"
+            out, err = team.communicate(timeout=30)
+            assert "all players left" in out, out
+        finally:
+            if team.poll() is None:
+                team.kill()
+        assert "coach:" not in err, err  # no coach failure was reported
+    claimed = dict(tuple(map(int, pair.split(":"))) for pair in line.split("assigned", 1)[1].split())
+    # the expected assignment, recomputed from the server's own record of the types
+    rcg_path = next(p for p in logs.glob("*.rcg"))
+    game = read_rcg(rcg_path)
+    types = {
+        t: PlayerType.from_message(PlayerTypeMsg(t, {k: v for k, v in p.items() if k != "id"}))
+        for t, p in game.player_types.items()
+    }
+    pt_max = int(game.player_param["pt_max"])
+    assert not game.player_param["allow_mult_default_type"]
+    roles = list(formations.load(str(fdir / "normal.yaml")).roles)
+    expected = assign_types(types, roles, pt_max=pt_max)
+    assert len(expected) == 11 and expected[1] == 0
+    assert claimed == expected
+    frames = [f for f in game if f.time >= 1]
+    assert frames, "no show frame after the kick-off"
+    for f in frames:
+        got = {u: f.player_state("l", u).type for u in range(1, 12)}
+        assert got == expected, (f.time, got, expected)
+        assert int(f.state[slot_index("l", 1)]) & 0x8  # the goalie is still the goalie
+    # the server did not re-assign anyone at the kick-off, and the coach acted only at time 0
+    console = (tmp_path / "rcssserver.out").read_text()
+    assert "rcssserver changes (player DelaunayFC" not in console
+    rcl = next(logs.glob("*.rcl")).read_text()
+    changes = re.findall(r"^(\d+),\d+\tRecv DelaunayFC_Coach: \(change_player_type (\d+) (\d+)\)", rcl, re.M)
+    assert {int(u): int(t) for _, u, t in changes} == expected
+    assert all(t == "0" for t, _, _ in changes)
+    # the coach's log: its plan and no refusal or error from the server
+    coach_log = (team_logs / "DelaunayFC-coach.log").read_text()
+    assert "plan:" in coach_log and "assigned" in coach_log
+    assert not re.search(r"refused|\(error|WARNING|ERROR", coach_log), coach_log
+    time.sleep(0.5)
+    assert processes_mentioning(str(team_logs)) == []
+
+
+def test_coach_without_a_team_and_without_a_server_is_one_line(rcssserver: str, tmp_path: Path) -> None:
+    port = free_udp_port_block(3)
+    cmd = [sys.executable, "-m", "team.coach", "--host", "127.0.0.1", "--port", str(port + 2),
+           "--team", "Nobody", "--wait", "1"]  # fmt: skip
+    with LocalServer(rcssserver, server_args(port, str(tmp_path), cycles=20), port, str(tmp_path)):
+        t0 = time.monotonic()
+        r = subprocess.run(cmd, capture_output=True, text=True, timeout=60)
+        waited = time.monotonic() - t0
+    assert r.returncode == 2 and r.stderr.count("\n") == 1, r.stderr
+    assert "team Nobody has no player on the server" in r.stderr and "waited 1 s" in r.stderr
+    assert waited >= 1.0  # it retried for the whole --wait
+    r = subprocess.run(cmd, capture_output=True, text=True, timeout=60)  # server gone now
+    assert r.returncode == 2 and r.stderr.count("\n") == 1, r.stderr
+    assert f"no rcssserver online-coach port answering at 127.0.0.1:{port + 2}" in r.stderr
