@@ -339,7 +339,15 @@ def run_match(
     workdir = tempfile.mkdtemp(prefix="dfc-match-")
     port = free_udp_port_block(3)
     server = LocalServer(
-        binary, server_args(port, str(log_dir), cycles=cycles, synch=synch, extra=server_extra), port, workdir
+        binary, server_args(
+            port,
+            str(log_dir),
+            cycles=cycles,
+            synch=synch,
+            # the referee must not kick off before both teams had their connect timeout (50 ms cycles)
+            connect_wait=int(2 * connect_timeout / 0.05) + 100,
+            extra=server_extra,
+        ), port, workdir
     )
     server.output_path = str(log_dir / "rcssserver.out")
     mode = "synch" if synch else "realtime"
