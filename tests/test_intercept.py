@@ -401,6 +401,7 @@ class LiveField:
                 trainer.sendto(b"(init (version 19))\0", ("127.0.0.1", port + 1))
                 _, addr = trainer.recvfrom(9000)
                 field = cls(conn, trainer, addr)
+                field.wait()  # never send (done) before the first (think): it would shift every cycle
                 field.step("(move -10 0)")
                 field.train("(change_mode play_on)")
                 field.step()
@@ -420,12 +421,17 @@ class LiveField:
             assert not reply.startswith("(error"), f"trainer {text}: {reply}"
 
     def step(self, cmd: str = "") -> object:
-        from team import messages as m
-        from team.parse import parse
-
+        """Answer the current (think) with cmd + (done); the fullstate of the next cycle."""
         if cmd:
             self.conn.send(cmd)
         self.conn.send("(done)")
+        return self.wait()
+
+    def wait(self) -> object:
+        """Read until the next (think); the latest fullstate."""
+        from team import messages as m
+        from team.parse import parse
+
         while True:
             text = self.conn.recv(5.0)
             assert text is not None, "server stopped talking"

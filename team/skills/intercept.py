@@ -319,13 +319,15 @@ def chase_command(
     ball_decay: float = 0.94,
     max_cycle: int = MAX_CYCLE,
     land: float | None = None,
+    scale_within: int = 2,
 ) -> str | None:
     """`(turn M)` or `(dash P D)` along the model's fastest way to the ball; None when it is within reach now
     (kick instead) or unreachable.
 
-    The dash aims from the inertia point at the ball's position at the intercept cycle, with the power scaled
-    so that the player would stop ``land`` metres short of it (default: halfway between the collision circle
-    and the reach radius), which avoids running into the ball. Re-plan every cycle.
+    The dash aims from the inertia point at the ball's position at the intercept cycle. Within
+    ``scale_within`` cycles of it the power is scaled so that the player would stop ``land`` metres short of
+    the ball (default: halfway between the collision circle and the reach radius), which avoids running into
+    it; before that it is full (spare reach absorbs movement noise). Re-plan every cycle.
     """
     mm = ptype if isinstance(ptype, MoveModel) else move_model(ptype, effort)
     bt = DEFAULT_BALL if ball_decay == 0.94 else ball_table(ball_decay)
@@ -354,7 +356,7 @@ def chase_command(
     along = dist - land
     if along <= 0.0 or reach <= 0.0:
         return f"(dash 0 {_fmt(theta)})"
-    power = 100.0 * min(1.0, along / reach)
+    power = 100.0 if n > scale_within else 100.0 * min(1.0, along / reach)
     return f"(dash {_fmt(power)} {_fmt(theta)})"
 
 
