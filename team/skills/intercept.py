@@ -265,7 +265,8 @@ def intercept(
 
     Velocities are as reported (already decayed: the next step moves by them). ``body`` in degrees (None =
     unknown: no turn cost). ``ptype``: PlayerType, BodyParams, dict, a MoveModel or None (default type).
-    Returns (NEVER, ball position at max_cycle) when unreachable within max_cycle.
+    Returns (NEVER, ball position at max_cycle) when unreachable within max_cycle (which is capped at the
+    tables' horizon, MAX_CYCLE).
     """
     mm = ptype if isinstance(ptype, MoveModel) else move_model(ptype, effort)
     bt = DEFAULT_BALL if ball_decay == 0.94 else ball_table(ball_decay)
@@ -274,7 +275,7 @@ def intercept(
     _check(bx, by, bvx, bvy, player_pos, player_vel, body)
     n = _search(bx, by, bvx, bvy, player_pos[0], player_pos[1], player_vel[0], player_vel[1], body, mm,
                 mm.radius + margin, bt, max_cycle)
-    f = bt.path[min(n, max_cycle, len(bt.path) - 1)]
+    f = bt.path[max(0, min(n, max_cycle, len(bt.path) - 1))]
     return (n, (bx + bvx * f, by + bvy * f))
 
 
@@ -386,7 +387,7 @@ def fastest(
                     min(max_cycle, best_n))
         if n < best_n:
             best, best_n = t, n
-    f = bt.path[min(best_n, max_cycle, len(bt.path) - 1)]
+    f = bt.path[max(0, min(best_n, max_cycle, len(bt.path) - 1))]
     return (best, best_n, (bx + bvx * f, by + bvy * f))
 
 
