@@ -519,3 +519,20 @@ def test_tactics_adapter():
     assert n == intercept_cycle((0.0, 0.0), (1.0, 0.0), (6.0, 4.0), (0.0, 0.0), 0.0)
     assert f(fast_info, 0.0, 0.0, 1.0, 0.0, 50) <= n
     assert f(slow_info, 0.0, 0.0, 1.0, 0.0, n - 1) is None
+
+
+@settings(max_examples=40, deadline=None)
+@given(situation(), st.lists(hetero(), min_size=2, max_size=5))
+def test_envelope_of_types_is_never_later_than_any_of_them(case, types):
+    from team.skills.intercept import envelope_model
+
+    _, ball, player = case
+    still = (*player[:2], 0.0, 0.0, player[4])
+    env = envelope_model([t.ptype() for t in types])
+    n_env = intercept_cycle(ball[:2], ball[2:], still[:2], still[2:4], still[4], env)
+    for t in types:
+        assert n_env <= model_cycle(t, ball, still)
+    # Optimistic, but not by much: at most 3 cycles before the best single type's brute-force optimum.
+    best = min(types, key=lambda t: model_cycle(t, ball, still))
+    assume(n_env <= 40)
+    assert brute_intercept(ball, still, best, best.kickable, n_env + 4) <= n_env + 3

@@ -107,6 +107,22 @@ def build_ball_table(decay: float = 0.94, horizon: int = MAX_CYCLE) -> BallTable
     return BallTable(decay, tuple(path), tuple(power))
 
 
+def envelope_model(ptypes: Iterable[Any], horizon: int = MAX_CYCLE) -> MoveModel:
+    """Optimistic union of several types (e.g. all 18 the server announced) for a player of unknown type:
+    the largest dash reach at every k, the largest kickable radius, the smallest inertia and the largest decay
+    (more coasting). Never later than any of the types for a player at rest; with velocity nearly so."""
+    models = [build_move_model(p, horizon=horizon) for p in ptypes]
+    if not models:
+        return DEFAULT_MODEL
+    reach = tuple(max(m.reach[k] for m in models) for k in range(len(models[0].reach)))
+    slow = max(models, key=lambda m: m.decay)
+    first = models[0]
+    return MoveModel(max(m.accel for m in models), slow.decay, min(m.inertia for m in models),
+                     first.max_moment, max(m.radius for m in models), min(m.collide for m in models),
+                     first.side_rate, first.back_rate, max(m.vstep for m in models), reach, slow.coast,
+                     slow.pdecay)
+
+
 DEFAULT_MODEL = build_move_model()
 DEFAULT_BALL = build_ball_table()
 _model_cache: dict[int, tuple[Any, float | None, MoveModel]] = {}
