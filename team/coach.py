@@ -411,7 +411,9 @@ def run_coach(args: argparse.Namespace, on_stdin: Callable[[], str] | None = Non
             log.warning("the game is already running (time %d): no substitutions", now)
             print("assigned none (game already running)", flush=True)
         else:
+            t0 = time.monotonic()
             done = substitute(link, target, wait_players=0.0 if on_stdin is not None else args.wait)
+            log.info("substitutions answered after %.1f ms", (time.monotonic() - t0) * 1000.0)
             missing = sorted(set(target) - set(done))
             summary = " ".join(f"{u}:{t}" for u, t in sorted(done.items()))
             extra = f" (not assigned: {' '.join(str(u) for u in missing)})" if missing else ""

@@ -1,0 +1,274 @@
+"""team.coach without rcssserver: message handling and the CLI against a small fake online-coach port.
+
+Oracles: server datagrams as rcssserver 19 sent them to an online coach (captured live, see the protocol doc
+§1.1), the parameter lines of the reference game log (the server writes the same s-expressions it sends), a
+fake server enforcing rcssserver's substitution rule (coach.cpp: a type already on the field pt_max times is
+refused with ``(warning max_of_that_type_on_field)``), and the assignment recomputed with team.hetero.
+"""
+
+from __future__ import annotations
+
+import gzip
+import re
+import socket
+import subprocess
+import sys
+import threading
+import time
+from pathlib import Path
+
+import pytest
+
+import formations
+from team.coach import CoachState
+from team.hetero import assign_types
+from team.params import from_messages
+from team.parse import parse
+
+ROOT = Path(__file__).resolve().parent.parent
+NORMAL = ROOT / "conf" / "formations" / "normal.yaml"
+REF_RCG = Path("reference") / "matches" / "helios-vs-helios-synch-half.rcg.gz"
+
+
+# ------------------------------------------------------------------------------------------------ CoachState
+
+
+def test_state_follows_a_captured_exchange() -> None:
+    """Datagrams rcssserver 19 sent to an online coach (probe on 127.0.0.1), replies matched in order."""
+    st = CoachState()
+    for cmd in ["(check_ball)", "(change_player_type 1 5)", "(change_player_type 2 5)",
+                "(change_player_type 9 7)", "(change_player_type 3 8)"]:  # fmt: skip
+        st.sent(cmd)
+    for text in [
+        '(hear 0 (p "Foo" 2) "hello")',  # a player's say: ignored
+        "(ok check_ball 0 in_field)",
+        "(change_player_type 1 5)",  # the broadcast echo comes before the ok
+        "(ok change_player_type 1 5)",
+        "(warning max_of_that_type_on_field)",
+        "(warning no_such_player)",
+        "(change_player_type 3 8)",
+        "(ok change_player_type 3 8)",
+        '(see_global 0 ((g r) 52.5 0) ((b) 0 0 0 0) ((p "Foo" 1 goalie) -3 -37 0 0 0 0))',
+    ]:
+        st.handle(text + "\x00")
+    assert st.awaiting == []
+    assert [(r.command, r.ok) for r in st.replies] == [
+        ("(check_ball)", True), ("(change_player_type 1 5)", True), ("(change_player_type 2 5)", False),
+        ("(change_player_type 9 7)", False), ("(change_player_type 3 8)", True),
+    ]  # fmt: skip
+    assert st.replies[2].text == "(warning max_of_that_type_on_field)"
+    assert st.types == {1: 5, 3: 8} and st.time == 0 and not st.kicked_off
+    st.handle("(hear 0 referee kick_off_l)")
+    assert st.kicked_off and not st.over
+    st.handle("(hear 30 referee time_up)")
+    st.handle("(hear 30 referee time_over)")
+    assert st.over and st.time == 30
+
+
+def test_state_time_after_kick_off_and_unmatched_errors() -> None:
+    st = CoachState()
+    st.sent("(check_ball)")
+    st.handle("(ok check_ball 26 in_field)")
+    assert st.time == 26 and st.kicked_off
+    st.handle("(error illegal_command_form)")  # nothing awaited: kept as a loose error
+    st.handle("(change_player_type 4)")  # an opponent's change: type hidden, ignored
+    assert st.errors == ["(error illegal_command_form)"] and st.types == {}
+
+
+# ------------------------------------------------------------------------------------------------ fake server
+
+
+def reference_param_lines(shared: Path) -> list[str]:
+    """server_param, player_param and the 18 player_type lines of the reference game log."""
+    lines = []
+    with gzip.open(shared / REF_RCG, "rt") as f:
+        for line in f:
+            if line.startswith(("(server_param ", "(player_param ", "(player_type ")):
+                lines.append(line.strip())
+            elif line.startswith("(show "):
+                break
+    return lines
+
+
+class FakeCoachPort:
+    """A UDP online-coach port: answers init/check_ball/change_player_type like rcssserver 19."""
+
+    def __init__(self, params: list[str], team: str = "Foo", players: int = 11, time_now: int = 0,
+                 no_team_for: int = 0, types: dict[int, int] | None = None) -> None:  # fmt: skip
+        self.init_sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+        self.init_sock.bind(("127.0.0.1", 0))
+        self.port = self.init_sock.getsockname()[1]
+        self.client = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+        self.client.bind(("127.0.0.1", 0))
+        self.params, self.team, self.players, self.time = params, team, players, time_now
+        self.no_team_for = no_team_for
+        self.types: dict[int, int] = dict(types or {})
+        self.received: list[str] = []
+        self.addr: tuple[str, int] | None = None
+        self.stop = threading.Event()
+        self.thread = threading.Thread(target=self._run, daemon=True)
+        self.thread.start()
+
+    def _send(self, text: str) -> None:
+        assert self.addr is not None
+        self.client.sendto(text.encode() + b"\x00", self.addr)
+
+    def _run(self) -> None:
+        self.init_sock.settimeout(0.05)
+        self.client.settimeout(0.05)
+        while not self.stop.is_set():
+            try:
+                data, addr = self.init_sock.recvfrom(65536)
+                text = data.rstrip(b"\x00").decode()
+                if self.no_team_for > 0:
+                    self.no_team_for -= 1
+                    self.init_sock.sendto(b"(error no_such_team)\x00", addr)
+                elif re.fullmatch(rf"\(init {self.team} \(version 19\)\)", text):
+                    self.addr = addr
+                    self._send("(init l ok)")
+                    for line in self.params:
+                        self._send(line)
+                    for u, t in sorted(self.types.items()):
+                        self._send(f"(change_player_type {u} {t})")
+            except TimeoutError:
+                pass
+            try:
+                data, addr = self.client.recvfrom(65536)
+            except TimeoutError:
+                continue
+            text = data.rstrip(b"\x00").decode()
+            self.received.append(text)
+            self._command(text)
+
+    def _command(self, text: str) -> None:
+        if text == "(check_ball)":
+            self._send(f"(ok check_ball {self.time} in_field)")
+            return
+        hit = re.fullmatch(r"\(change_player_type (\d+) (\d+)\)", text)
+        if hit:
+            u, t = int(hit.group(1)), int(hit.group(2))
+            if not 1 <= u <= self.players:
+                self._send("(warning no_such_player)")
+            elif any(v == t for w, v in self.types.items() if w != u):  # pt_max = 1, no multiple default
+                self._send("(warning max_of_that_type_on_field)")
+            else:
+                self.types[u] = t
+                self._send(f"(change_player_type {u} {t})")
+                self._send(f"(ok change_player_type {u} {t})")
+
+    def say(self, text: str) -> None:
+        self._send(text)
+
+    def close(self) -> None:
+        self.stop.set()
+        self.thread.join(2)
+        self.init_sock.close()
+        self.client.close()
+
+
+def coach(port: int, *extra: str) -> subprocess.Popen:
+    return subprocess.Popen(
+        [sys.executable, "-m", "team.coach", "--host", "127.0.0.1", "--port", str(port), "--team", "Foo",
+         "--formation-dir", str(NORMAL.parent), *extra],
+        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+    )  # fmt: skip
+
+
+def expected_assignment(params: list[str]) -> dict[int, int]:
+    ps = from_messages([parse(line) for line in params])
+    roles = list(formations.load(str(NORMAL)).roles)
+    return assign_types(ps.types, roles, pt_max=ps.player.pt_max)
+
+
+@pytest.mark.parametrize(
+    "start_types",
+    [{}, {2: 5, 3: 6, 4: 7, 5: 8, 6: 9, 7: 10, 8: 11, 9: 12, 10: 13, 11: 14, 1: 15}],
+    ids=["fresh", "all-already-changed"],
+)
+def test_coach_assigns_every_player_and_leaves_at_time_over(
+    shared_dir: Path, start_types: dict[int, int]
+) -> None:
+    params = reference_param_lines(shared_dir)
+    assert sum(p.startswith("(player_type") for p in params) == 18
+    fake = FakeCoachPort(params, no_team_for=2, types=start_types)
+    try:
+        proc = coach(fake.port, "--wait", "3")
+        assert proc.stdout is not None
+        assert proc.stdout.readline().strip() == "connected l"
+        line = proc.stdout.readline().strip()
+        expected = expected_assignment(params)
+        assert line == "assigned " + " ".join(f"{u}:{t}" for u, t in sorted(expected.items()))
+        assert fake.types == expected
+        assert fake.received[0] == "(check_ball)"  # asked the time before substituting
+        fake.say("(hear 0 referee kick_off_l)")
+        fake.say("(hear 30 referee time_over)")
+        _, err = proc.communicate(timeout=10)
+        assert proc.returncode == 0, err
+        assert fake.received[-1] == "(bye)"
+        assert "refused" not in err and "WARNING" not in err, err
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+        fake.close()
+
+
+def test_coach_does_not_substitute_a_running_game(shared_dir: Path) -> None:
+    fake = FakeCoachPort(reference_param_lines(shared_dir), time_now=120)
+    try:
+        proc = coach(fake.port)
+        assert proc.stdout is not None
+        assert proc.stdout.readline().strip() == "connected l"
+        assert proc.stdout.readline().strip() == "assigned none (game already running)"
+        fake.say("(hear 3000 referee time_over)")
+        proc.communicate(timeout=10)
+        assert proc.returncode == 0
+        assert not any(c.startswith("(change_player_type") for c in fake.received)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+        fake.close()
+
+
+def test_missing_players_are_retried_then_reported(shared_dir: Path) -> None:
+    """Standalone: players 9-11 never connect; the others get their types, the rest is named."""
+    fake = FakeCoachPort(reference_param_lines(shared_dir), players=8)
+    try:
+        t0 = time.monotonic()
+        proc = coach(fake.port, "--wait", "1")
+        assert proc.stdout is not None
+        proc.stdout.readline()
+        line = proc.stdout.readline().strip()
+        assert time.monotonic() - t0 >= 1.0
+        assert line.endswith("(not assigned: 9 10 11)"), line
+        assert len(line.split("(")[0].split()) == 1 + 8
+        retries = [c for c in fake.received if c.startswith("(change_player_type 9 ")]
+        assert len(retries) >= 2  # tried again while waiting
+        fake.say("(hear 30 referee time_over)")
+        proc.communicate(timeout=10)
+        assert proc.returncode == 0
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+        fake.close()
+
+
+def test_cli_errors_are_one_line(tmp_path: Path) -> None:
+    def run(*args: str) -> subprocess.CompletedProcess:
+        return subprocess.run([sys.executable, "-m", "team.coach", *args], capture_output=True, text=True,
+                              timeout=60)  # fmt: skip
+
+    free = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+    free.bind(("127.0.0.1", 0))
+    port = free.getsockname()[1]
+    free.close()
+    r = run("--port", str(port), "--team", "Foo", "--formation-dir", str(NORMAL.parent))
+    assert r.returncode == 2 and r.stderr.count("\n") == 1
+    assert f"no rcssserver online-coach port answering at 127.0.0.1:{port}" in r.stderr
+    r = run("--team", "way-too-long-team-name", "--port", str(port))
+    assert r.returncode == 2 and r.stderr.count("\n") == 1 and "1-15 characters" in r.stderr, r.stderr
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("team: [1, 2]\n")
+    r = run("--config", str(bad), "--port", str(port))
+    assert r.returncode == 2 and r.stderr.count("\n") == 1 and "bad.yaml" in r.stderr, r.stderr
+    r = run("--log-level", "LOUD", "--port", str(port))
+    assert r.returncode == 2 and r.stderr.count("\n") == 1 and "LOUD" in r.stderr, r.stderr
