@@ -156,7 +156,6 @@ class CoachLink:
         self.host, self.port, self.team, self.version, self.timeout = host, port, team, version, timeout
         self.sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
         self.sock.setsockopt(socket.SOL_SOCKET, socket.SO_RCVBUF, 1 << 20)
-        self.sock.bind(("", 0))
         self.side: str | None = None
         self.params: ParamSet = from_messages(())
         self.state = CoachState()
@@ -171,6 +170,7 @@ class CoachLink:
             ip = socket.gethostbyname(self.host)
         except OSError as exc:
             raise CoachError(f"cannot resolve rcssserver host {self.host!r}: {exc.strerror or exc}") from None
+        self.sock.bind(("127.0.0.1" if ip.startswith("127.") else "", 0))
         cmd = f"(init {self.team} (version {self.version}))"
         give_up = time.monotonic() + wait_team
         while True:

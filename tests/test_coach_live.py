@@ -8,6 +8,7 @@ automatic re-assignment at the kick-off); the expected assignment is recomputed 
 from __future__ import annotations
 
 import re
+import signal
 import socket
 import subprocess
 import sys
@@ -135,3 +136,53 @@ def test_coach_without_a_team_and_without_a_server_is_one_line(rcssserver: str, 
     r = subprocess.run(cmd, capture_output=True, text=True, timeout=60)  # server gone now
     assert r.returncode == 2 and r.stderr.count("\n") == 1, r.stderr
     assert f"no rcssserver online-coach port answering at 127.0.0.1:{port + 2}" in r.stderr
+
+
+def test_a_failing_coach_is_one_line_and_the_team_plays_on(rcssserver: str, tmp_path: Path) -> None:
+    """Team A's coach gets a wrong port (one warning line, players stay); team B runs --no-coach."""
+    fdir = formation_dir(tmp_path)
+    port = free_udp_port_block(3)
+    wrong = free_udp_port_block(1)
+    logs = tmp_path / "server"
+    logs.mkdir()
+    args = server_args(port, str(logs), cycles=3000, synch=True, connect_wait=100000)
+
+    def launch(team: str, *extra: str) -> subprocess.Popen:
+        return subprocess.Popen(
+            [sys.executable, "-m", "team", "start", "--host", "127.0.0.1", "--port", str(port),
+             "--team", team, "--synch", "--formation-dir", str(fdir),
+             "--log-dir", str(tmp_path / f"logs-{team}"), *extra],
+            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+        )  # fmt: skip
+
+    with LocalServer(rcssserver, args, port, str(tmp_path)):
+        a = launch("TeamA", "--coach-port", str(wrong))
+        try:
+            read_until(a, r"11 players connected", 120)
+            b = launch("TeamB", "--no-coach")
+            try:
+                read_until(b, r"11 players connected", 120)
+                time.sleep(2.0)  # kick-off and a few cycles
+                assert a.poll() is None and b.poll() is None  # both teams still play
+                for p in (a, b):
+                    p.send_signal(signal.SIGTERM)
+                _, err_a = a.communicate(timeout=30)
+                out_b, err_b = b.communicate(timeout=30)
+            finally:
+                if b.poll() is None:
+                    b.kill()
+        finally:
+            if a.poll() is None:
+                a.kill()
+    coach_lines = [ln for ln in err_a.splitlines() if "coach" in ln]
+    assert len(coach_lines) == 1, err_a
+    assert f"no rcssserver online-coach port answering at 127.0.0.1:{wrong}" in coach_lines[0]
+    assert "playing without the coach" in coach_lines[0]
+    assert "coach" not in out_b + err_b
+    assert not (tmp_path / "logs-TeamB" / "TeamB-coach.log").exists()
+    console = (tmp_path / "rcssserver.out").read_text()
+    assert "online coach" not in console  # nobody joined as coach
+    assert "rcssserver changes (player TeamB 2)" in console  # without a coach the server picks the types
+    time.sleep(0.5)
+    assert processes_mentioning(str(tmp_path / "logs-TeamA")) == []
+    assert processes_mentioning(str(tmp_path / "logs-TeamB")) == []
