@@ -55,21 +55,22 @@ class Style:
     width: float = 1.0  # scale of the lateral spots
     shift: float = 1.0  # scale of the sideways shift towards the ball
     gap: float = 11.0  # defence-to-midfield distance when the ball is central
+    goal_side: bool = True  # defenders stay goal-side of a ball in our half (not at our own restarts)
 
 
 STYLES = (
     Style("normal"),
     Style("offense", push=4.0, width=1.06, shift=0.9, gap=12.0),
-    Style("defense", push=-5.0, width=0.9, shift=1.1, gap=9.5),
+    Style("defense", push=-8.0, width=0.9, shift=1.1, gap=9.0),
     # set-play situations (cf. helios-base's situation files, but from our own rule set): our restarts
     # spread out and push up to offer passes; theirs pack the lines behind the ball
-    Style("setplay-our", push=5.0, width=1.12, shift=0.8, gap=12.5),
+    Style("setplay-our", push=5.0, width=1.12, shift=0.8, gap=12.5, goal_side=False),
     Style("setplay-their", push=-7.0, width=0.85, shift=1.15, gap=9.0),
-    Style("kick-in-our", push=3.0, width=1.0, shift=1.35, gap=11.5),
+    Style("kick-in-our", push=3.0, width=1.0, shift=1.3, gap=11.5),
     Style("kick-in-their", push=-5.0, width=0.88, shift=1.35, gap=9.0),
-    Style("goal-kick-our", push=8.0, width=1.15, shift=0.7, gap=13.0),
-    Style("goal-kick-their", push=-9.0, width=0.9, shift=1.0, gap=9.5),
-    Style("goalie-catch-our", push=6.0, width=1.15, shift=0.7, gap=13.0),
+    Style("goal-kick-our", push=8.0, width=1.15, shift=0.7, gap=13.0, goal_side=False),
+    Style("goal-kick-their", push=-11.0, width=0.9, shift=1.0, gap=9.5),
+    Style("goalie-catch-our", push=6.0, width=1.15, shift=0.7, gap=13.0, goal_side=False),
 )
 
 
@@ -96,7 +97,9 @@ def positions(bx: float, by: float, style: Style) -> list[tuple[float, float]]:
     attack = clamp((bx - 30.0) / 22.5, 0.0, 1.0)  # ball in the opponent's penalty area: 1
     defend = clamp((-bx - 30.0) / 22.5, 0.0, 1.0)  # ball in our penalty area: 1
     # three lines follow the ball in x; defenders stay goal-side of a ball in our half
-    dl = max(-47.0, min(clamp(0.55 * bx - 13.0 + style.push, -47.0, 6.0 + style.push), bx - 4.0))
+    dl = clamp(0.55 * bx - 13.0 + style.push, -47.0, 6.0 + style.push)
+    if style.goal_side:
+        dl = max(-47.0, min(dl, bx - 4.0))
     ml = max(clamp(0.7 * bx - 2.0 + style.push, -38.0, 36.0), dl + style.gap - 4.0 * defend)
     fl = max(clamp(0.75 * bx + 8.0 + style.push, -14.0, 44.0), ml + 5.0)
     # narrower near either box, wider in attack; everybody slides towards the ball's side
@@ -113,7 +116,7 @@ def positions(bx: float, by: float, style: Style) -> list[tuple[float, float]]:
             x = dl if central else dl + 2.0 + 5.0 * clamp(bx / 40.0, 0.0, 1.0) + 4.0 * ball_side
             if not central:
                 x -= 2.0 * max(0.0, -s * by / HALF_W)  # the far full back tucks in behind
-            if bx < 0.0:  # in our half every defender stays goal-side of the ball
+            if bx < 0.0 and style.goal_side:  # in our half every defender stays goal-side of the ball
                 x = min(x, max(bx - 1.0, dl))
             y = base_y * width * (1.0 - (0.35 if not central else 0.2) * defend) + 0.45 * style.shift * by
         elif unum == 6:  # holding midfielder: between the lines, tracks the ball sideways

@@ -13,6 +13,7 @@ The neck keeps the ball in view (narrow view near the ball), scanning when it is
 
 from __future__ import annotations
 
+import logging
 import math
 import os
 from typing import Any, NamedTuple
@@ -26,6 +27,8 @@ from team.body import DEFAULT_BODY, BodyParams
 from team.geometry import DEG, RAD, clamp, normalize_angle
 from team.skills.move_to import move_to
 from team.tactics.snapshot import PlayerInfo
+
+log = logging.getLogger(__name__)
 
 BALL_DECAY = 0.94
 PREDICT_CYCLES = 3  # how far ahead the ball is extrapolated for positioning
@@ -42,6 +45,12 @@ OWN_HALF_X = -0.5  # keep x <= this while the clock is stopped before a kick-off
 NARROW_DIST = 20.0  # m: narrow view (a see every cycle) when the ball is nearer than this
 MARKER_ROLE_X = -15.0  # rows whose kick-off spot lies behind this x mark (defenders)
 POSITIONING_ENV = "DELAUNAY_POSITIONING_ONLY"
+GOALIE_RUSH_SLACK = 3  # cycles: the goalie goes for a ball in his area he reaches at most this much later
+GOALIE_RUSH = 9.0  # m: ... and for any ball in his area this near
+PRESSERS = 2  # their ball in our half: the chaser and the next nearest field player close the ball down
+PRESS_X = 0.0
+PRESS_DIST = 1.2  # m goal-side of the ball
+MARK_X = 20.0  # markers mark while the ball is behind this x
 
 _MOVE_MODES = ("before_kick_off", "goal_")
 _SETPLAYS = ("free_kick_", "kick_in_", "corner_kick_", "goal_kick_", "indirect_free_kick_")
@@ -370,6 +379,10 @@ class Agent:
             body_cmd = self._play(v, ball)
             body_after = self._body_after(v, body_cmd)
         self._track_touch(v)
+        if log.isEnabledFor(logging.DEBUG):
+            where = None if v.ball is None else f"({v.ball[0]:.1f}, {v.ball[1]:.1f})"
+            log.debug("%s %s pos (%.1f, %.1f) ball %s: %s %s", v.play_mode, self.unum, v.x, v.y, where,
+                      self.last_action, body_cmd)
         out = [body_cmd]
         neck = self._neck(v, body_after)
         if neck is not None:
@@ -476,13 +489,16 @@ class Agent:
         # play_on / drop_ball
         if dist <= kickable:
             return self._with_ball(v, ball, mode, single=False)
-        r = nb.race(ball, v.ball_vel, me, p, v.effort, v.teammates, v.opponents)
-        chaser = nb.i_chase(r, self.unum)
-        if self.goalie and chaser:
+        # field players race among themselves: the goalie only leaves his line for balls in his area
+        mates = v.teammates if self.goalie else tuple(t for t in v.teammates if not t.goalie)
+        r = nb.race(ball, v.ball_vel, me, p, v.effort, mates, v.opponents)
+        if self.goalie:
             n = min(r.me, 40)
             fx = ball[0] + v.ball_vel[0] * (1 - BALL_DECAY**n) / (1 - BALL_DECAY)
             fy = ball[1] + v.ball_vel[1] * (1 - BALL_DECAY**n) / (1 - BALL_DECAY)
-            chaser = gk.in_our_area(fx, fy, -1.0) and r.me <= r.opp + 2
+            chaser = gk.in_our_area(fx, fy, 1.0) and (r.me <= r.opp + GOALIE_RUSH_SLACK or dist < GOALIE_RUSH)
+        else:
+            chaser = nb.i_chase(r, self.unum)
         if chaser:
             cmd = nb.chase(ball, v.ball_vel, me, p, v.effort)
             self.last_action = "chase"
@@ -497,13 +513,17 @@ class Agent:
         return self._positioning(v, ball, base, ours, our_ball=r.our_ball)
 
     def _with_ball(self, v: View, ball: tuple[float, float], mode: str, single: bool) -> str:
-        snap = wb.snapshot(v.x, v.y, v.vx, v.vy, v.body, ball, v.ball_vel, v.teammates, v.opponents, mode,
+        mates = wb.pass_targets(v.teammates)
+        snap = wb.snapshot(v.x, v.y, v.vx, v.vy, v.body, ball, v.ball_vel, mates, v.opponents, mode,
                            self.unum, self._p, self.goalie)
         action = wb.choose(snap)
         self.last_action = action.kind
         if action.score <= -1.0 and action.kind == "hold":
-            return wb.clear_kick(v.x, v.y, v.body, ball, v.ball_vel, self._p, v.vx, v.vy)
-        return wb.kick_for(action, v.x, v.y, v.vx, v.vy, v.body, ball, v.ball_vel, self._p, single)
+            cmd = wb.clear_kick(v.x, v.y, v.body, ball, v.ball_vel, self._p, v.vx, v.vy)
+        else:
+            cmd = wb.kick_for(action, v.x, v.y, v.vx, v.vy, v.body, ball, v.ball_vel, self._p, single)
+        log.info("%s %s: %s -> %s (%s)", mode, self.unum, action.kind, cmd, action.reason)
+        return cmd
 
     def _our_restart(self, v: View, ball: tuple[float, float], base: str, dist: float, mode: str) -> str:
         goalie_ball = self._goalie_ball and base == "free_kick"
@@ -544,6 +564,12 @@ class Agent:
         self.last_action = "wait"
         return self._turn_to(v, ball[0], ball[1])[0]
 
+    def _press_rank(self, v: View, ball: tuple[float, float]) -> int:
+        """How many field teammates are nearer the ball than we are (the chaser is one of them)."""
+        mine = math.hypot(ball[0] - v.x, ball[1] - v.y)
+        return sum(1 for t in v.teammates if not t.goalie and t.conf >= nb.MIN_CONF
+                   and math.hypot(ball[0] - t.x, ball[1] - t.y) < mine)
+
     def _positioning(self, v: View, ball: tuple[float, float], base: str, ours: bool | None,
                      our_ball: bool) -> str:
         bp = predict_ball(ball, v.ball_vel)
@@ -559,10 +585,13 @@ class Agent:
                 tx, ty = gk.guard_point(bp)
             return self._go_or_face(v, tx, ty, ball, "guard")
         tag = "formation"
+        if kind == "play" and not our_ball and bp[0] < PRESS_X and self._press_rank(v, bp) < PRESSERS:
+            px, py = nb.mark_point_of(bp[0], bp[1], PRESS_DIST)
+            return self._go_or_face(v, px, py, ball, "press", sprint=True)
         if kind == "kick_off":
             tx, ty = kick_off_spot(tx, ty, bool(ours))
         else:
-            if not our_ball and self.row in self.marker_rows and bp[0] < 10.0:
+            if not our_ball and self.row in self.marker_rows and bp[0] < MARK_X:
                 marks = nb.assign_marks(targets, self.marker_rows, v.opponents, bp)
                 if self.row in marks:
                     tx, ty = marks[self.row]

@@ -18,6 +18,8 @@ CONF = ROOT / "conf" / "formations"
 DYNAMIC = ("normal", "offense", "defense", "setplay-our", "setplay-their", "kick-in-our", "kick-in-their",
            "goal-kick-our", "goal-kick-their", "goalie-catch-our")
 CIRCLE = 9.15
+# our restarts: defenders may leave the goal side of the ball
+OUR_RESTARTS = ("setplay-our", "goal-kick-our", "goalie-catch-our")
 
 
 @pytest.fixture(scope="module", params=DYNAMIC)
@@ -70,7 +72,7 @@ def test_shape_rules_hold_in_every_sample(dyn) -> None:  # type: ignore[no-untyp
         if b[0] > -50.0:  # on the goal-centre-to-ball line (perpendicular distance)
             v, w = b - goal, g - goal
             assert abs(v[0] * w[1] - v[1] * w[0]) / np.hypot(*v) <= 0.05, b
-        if b[0] < 0.0:  # defenders goal-side of a ball in our half
+        if b[0] < 0.0 and dyn.name not in OUR_RESTARTS:  # defenders goal-side of a ball in our half
             assert p[types == "DF", 0].max() < b[0] or b[0] <= -47.0, b
 
 

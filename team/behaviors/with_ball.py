@@ -28,6 +28,12 @@ def snapshot(x: float, y: float, vx: float, vy: float, body: float, ball: tuple[
                     unum=unum, ptype=0, types={0: params}, goalie=goalie)
 
 
+def pass_targets(mates: Sequence[Any]) -> tuple[Any, ...]:
+    """Teammates the tactics may pass to: never our goalie, nor anybody standing in front of our goal
+    (a pass there that goes astray is an own goal, and the goalie may not catch it: back-pass rule)."""
+    return tuple(t for t in mates if not t.goalie and not (t.x < -42.0 and abs(t.y) < 12.0))
+
+
 def choose(snap: Snapshot) -> Action:
     """The best action for the snapshot (the skills' interception model as reach model)."""
     return decide_with_ball(snap, skill_intercept(snap))

@@ -17,7 +17,7 @@ from team.tactics.tackle import danger_at, tackle_probability, tackle_worth_it
 
 MIN_CONF = 0.3  # teammates/opponents with a lower track confidence are ignored for the race
 REACH_HORIZON = 60  # cycles searched for teammates/opponents
-MARK_RADIUS = 12.0  # m around a defender's formation target in which he looks for an opponent to mark
+MARK_RADIUS = 15.0  # m around a defender's formation target in which he looks for an opponent to mark
 MARK_DIST = 1.5
 OFFSIDE_MARGIN = 1.0
 TACKLE_DIST = 2.0
@@ -112,6 +112,11 @@ def assign_marks(targets: Sequence[tuple[float, float]], markers: Sequence[int],
             taken.add(best[1])
             out[row] = mark_point(best[2].x, best[2].y, MARK_DIST)
     return out
+
+
+def mark_point_of(x: float, y: float, dist: float = MARK_DIST) -> tuple[float, float]:
+    """The point ``dist`` m goal-side of (x, y) (towards the centre of our goal)."""
+    return mark_point(x, y, dist)
 
 
 def tackle_command(x: float, y: float, body: float, ball: tuple[float, float], opps: Sequence[Any],
