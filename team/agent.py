@@ -50,6 +50,7 @@ GOALIE_RUSH = 9.0  # m: ... and for any ball in his area this near
 PRESSERS = 2  # their ball in our half: the chaser and the next nearest field player close the ball down
 PRESS_X = 0.0
 PRESS_DIST = 1.2  # m goal-side of the ball
+PRESS_RADIUS = 12.0  # m: only players this near the ball press
 MARK_X = 20.0  # markers mark while the ball is behind this x
 
 _MOVE_MODES = ("before_kick_off", "goal_")
@@ -270,8 +271,10 @@ class Agent:
         self._goalie_ball = False  # the current free kick follows our goalie's catch
         self._last_touch_ours = False  # the last kick we saw was made by a teammate (back-pass rule)
         self._prev_ball_vel = (0.0, 0.0)
+        self._prev_ball_pos: tuple[float, float] | None = None
         self._cycle = 0
         self.last_action = ""  # short tag of the last decision (logs and tests)
+        self.last_target = (0.0, 0.0)  # where the last positioning decision went
 
     # -- targets -------------------------------------------------------------------------------------
 
@@ -433,20 +436,23 @@ class Agent:
                     sprint: bool = False) -> str:
         cmd = self._go(v, tx, ty, sprint=sprint)
         self.last_action = tag
+        self.last_target = (tx, ty)
         if cmd is None:
             return self._turn_to(v, ball[0], ball[1])[0]
         return cmd
 
     def _track_touch(self, v: View) -> None:
-        """Remember whether the last kick (a jump of the ball velocity) came from a teammate (back-pass)."""
+        """Remember whether the last kick (a jump of the ball velocity) came from a teammate (back-pass):
+        the nearest player to where the ball was when its velocity changed."""
         if v.ball is None:
             return
         pvx, pvy = self._prev_ball_vel
-        self._prev_ball_vel = v.ball_vel
+        prev = self._prev_ball_pos
+        self._prev_ball_vel, self._prev_ball_pos = v.ball_vel, v.ball
         ex, ey = pvx * BALL_DECAY, pvy * BALL_DECAY
-        if math.hypot(v.ball_vel[0] - ex, v.ball_vel[1] - ey) < 0.3:
+        if prev is None or math.hypot(v.ball_vel[0] - ex, v.ball_vel[1] - ey) < 0.3:
             return
-        bx, by = v.ball
+        bx, by = prev
         best_mate = min((math.hypot(t.x - bx, t.y - by) for t in v.teammates), default=math.inf)
         best_opp = min((math.hypot(t.x - bx, t.y - by) for t in v.opponents), default=math.inf)
         if self.goalie and math.hypot(v.x - bx, v.y - by) < 2.0:
@@ -585,7 +591,9 @@ class Agent:
                 tx, ty = gk.guard_point(bp)
             return self._go_or_face(v, tx, ty, ball, "guard")
         tag = "formation"
-        if kind == "play" and not our_ball and bp[0] < PRESS_X and self._press_rank(v, bp) < PRESSERS:
+        press = kind == "play" and not our_ball and bp[0] < PRESS_X
+        press = press and math.hypot(bp[0] - v.x, bp[1] - v.y) < PRESS_RADIUS
+        if press and self._press_rank(v, bp) < PRESSERS:
             px, py = nb.mark_point_of(bp[0], bp[1], PRESS_DIST)
             return self._go_or_face(v, px, py, ball, "press", sprint=True)
         if kind == "kick_off":

@@ -100,8 +100,15 @@ def legal_kick_off_target(x: float, y: float, kicking: bool) -> tuple[float, flo
     return x, y
 
 
-def test_players_reach_their_formation_targets_for_a_static_ball(rcssserver: str, tmp_path: Path) -> None:
+def test_players_reach_their_formation_targets_for_a_static_ball(
+    rcssserver: str, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """Formation test mode (nobody kicks, so the ball stays on the centre spot): every field player is within
+    2 m of its legal kick-off formation target 100 cycles after the kick-off began."""
+    from team.agent import POSITIONING_ENV
     from team.replay.rcg import read_rcg, slot_index
+
+    monkeypatch.setenv(POSITIONING_ENV, "1")  # inherited by the launcher and its players
 
     fdir = formation_dir(tmp_path)
     start = (

@@ -1,0 +1,305 @@
+"""Playing behaviour on constructed world states (no socket): chase, kick, shoot, kick-off distance, goalie
+catch, set-play taker, offside cap, marking. Oracles: the protocol doc's kick, catch and movement formulas
+(§5.1, §5.3, §5.4, §6) and hand geometry, never the code under test."""
+
+from __future__ import annotations
+
+import math
+import re
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from team.agent import Agent, View
+from team.behaviors import goalie as gk
+from team.behaviors import situation as sit
+from team.tactics.snapshot import PlayerInfo
+
+HOME = np.array(
+    [[-50, 0], [-35, -12], [-35, 12], [-36, -4], [-36, 4], [-20, 0], [-18, -20], [-18, 20],
+     [-3, 0], [-5, -25], [-5, 25]],
+    dtype=float,
+)  # fmt: skip
+KICKABLE = 0.3 + 0.085 + 0.7
+
+
+class Linear:
+    def __init__(self, gain: float = 0.5) -> None:
+        self.gain = gain
+
+    def positions(self, ball: tuple[float, float]) -> np.ndarray:
+        return HOME + self.gain * np.asarray(ball, dtype=float)
+
+
+def agent(unum: int, goalie: bool = False) -> Agent:
+    forms = {"before_kick_off": Linear(0.0), "normal": Linear()}
+    return Agent(forms, unum=unum, goalie=goalie, positioning_only=False)
+
+
+def view(**kw: object) -> View:
+    base = dict(play_mode="play_on", side="l", x=0.0, y=0.0, vx=0.0, vy=0.0, body=0.0, neck=0.0,
+                ball=(0.0, 0.0), ball_vel=(0.0, 0.0), view_width="narrow")  # fmt: skip
+    base.update(kw)
+    return View(**base)  # type: ignore[arg-type]
+
+
+def cmd_of(cmds: list[str]) -> tuple[str, list[float]]:
+    m = re.match(r"\((\w+)\s*([^)]*)\)", cmds[0])
+    assert m, cmds
+    return m.group(1), [float(a) for a in m.group(2).split()]
+
+
+def mate(unum: int, x: float, y: float, goalie: bool = False) -> PlayerInfo:
+    return PlayerInfo(unum, x, y, 1.0, 0.0, 0.0, 0.0, goalie)
+
+
+def kick_result(px: float, py: float, body: float, bx: float, by: float, power: float, d: float,
+                ball_vel: tuple[float, float] = (0.0, 0.0)) -> tuple[float, float]:
+    """Ball velocity after a kick (doc §5.3: effective power, 2.7 accel cap, 3.0 speed cap), no noise."""
+    dist = math.hypot(bx - px, by - py)
+    gap = dist - 0.3 - 0.085
+    rel = math.degrees(math.atan2(by - py, bx - px)) - body
+    rel = abs((rel + 180.0) % 360.0 - 180.0)
+    ep = power * 0.027 * (1.0 - 0.25 * rel / 180.0 - 0.25 * gap / 0.7)
+    ep = min(ep, 2.7)
+    a = math.radians(body + d)
+    vx, vy = ball_vel[0] + ep * math.cos(a), ball_vel[1] + ep * math.sin(a)
+    s = math.hypot(vx, vy)
+    if s > 3.0:
+        vx, vy = vx * 3.0 / s, vy * 3.0 / s
+    return vx, vy
+
+
+# ---- chasing ------------------------------------------------------------------------------------------
+
+def test_free_ball_near_me_and_i_am_fastest_means_chase() -> None:
+    a = agent(7)
+    v = view(x=-10.0, y=0.0, body=0.0, ball=(-4.0, 0.5), teammates=(mate(6, -30.0, 0.0),),
+             opponents=(PlayerInfo(9, 20.0, 0.0),))
+    name, args = cmd_of(a.decide_view(v))
+    assert a.last_action == "chase"
+    assert name == "dash" and args[0] > 50.0 and abs(args[1]) < 10.0  # straight at the ball ahead
+
+
+def test_a_much_nearer_teammate_chases_and_i_keep_my_place() -> None:
+    a = agent(7)
+    v = view(x=-10.0, y=0.0, ball=(10.0, 0.0), teammates=(mate(9, 9.0, 0.0),))
+    a.decide_view(v)
+    assert a.last_action != "chase"
+
+
+# ---- with the ball ------------------------------------------------------------------------------------
+
+@settings(max_examples=20, deadline=None)
+@given(y=st.floats(-8.0, 8.0), body=st.floats(-60.0, 60.0))
+def test_kickable_ball_and_open_goal_means_a_kick_into_the_goal(y: float, body: float) -> None:
+    a = agent(11)
+    px, py = 38.0, y
+    bx, by = px + 0.6 * math.cos(math.radians(body)), py + 0.6 * math.sin(math.radians(body))
+    cmds = a.decide_view(view(x=px, y=py, body=body, ball=(bx, by)))
+    name, args = cmd_of(cmds)
+    assert name == "kick", cmds
+    if a.last_action == "shoot":
+        vx, vy = kick_result(px, py, body, bx, by, *args)
+        assert vx > 0.0
+        t = (52.5 - bx) / vx  # straight-line crossing (decay does not change the direction)
+        assert abs(by + vy * t) < 7.01, (vx, vy)
+        assert math.hypot(vx, vy) > 1.5  # a real shot, not a tap
+
+
+def test_positioning_only_never_kicks_nor_chases() -> None:
+    forms = {"before_kick_off": Linear(0.0), "normal": Linear()}
+    a = Agent(forms, unum=11, positioning_only=True)
+    cmds = a.decide_view(view(x=38.0, y=0.0, ball=(38.6, 0.0)))
+    assert cmd_of(cmds)[0] in ("dash", "turn")
+
+
+def test_positioning_only_comes_from_the_environment(monkeypatch: pytest.MonkeyPatch) -> None:
+    from team.agent import POSITIONING_ENV
+
+    forms = {"before_kick_off": Linear(0.0), "normal": Linear()}
+    monkeypatch.setenv(POSITIONING_ENV, "1")
+    assert Agent(forms, unum=3).positioning_only
+    monkeypatch.setenv(POSITIONING_ENV, "0")
+    assert not Agent(forms, unum=3).positioning_only
+
+
+# ---- their kick-off -----------------------------------------------------------------------------------
+
+@pytest.mark.parametrize("unum", range(2, 12))
+def test_their_kick_off_targets_are_outside_the_centre_circle_in_our_half(unum: int) -> None:
+    a = agent(unum)
+    a.decide_view(view(play_mode="kick_off_r", x=-3.0, y=1.0, ball=(0.0, 0.0)))
+    tx, ty = a.last_target
+    assert math.hypot(tx, ty) > 9.15 and tx < 0.0
+
+
+# ---- goalie -------------------------------------------------------------------------------------------
+
+def in_catch_area(px: float, py: float, body: float, d: float, bx: float, by: float) -> bool:
+    """Doc §5.4: rectangle along body + D, 0..1.2 long, |lateral| <= 0.5 (D clamped to +-90)."""
+    d = max(-90.0, min(90.0, d))
+    a = math.radians(body + d)
+    rx, ry = bx - px, by - py
+    along = rx * math.cos(a) + ry * math.sin(a)
+    lateral = -rx * math.sin(a) + ry * math.cos(a)
+    return 0.0 <= along <= 1.2 and abs(lateral) <= 0.5
+
+
+@settings(max_examples=40, deadline=None)
+@given(ang=st.floats(-180.0, 180.0), r=st.floats(0.2, 1.0), body=st.floats(-180.0, 180.0))
+def test_goalie_catches_a_catchable_ball_in_its_area(ang: float, r: float, body: float) -> None:
+    a = agent(1, goalie=True)
+    px, py = -48.0, 2.0
+    bx, by = px + r * math.cos(math.radians(ang)), py + r * math.sin(math.radians(ang))
+    cmds = a.decide_view(view(x=px, y=py, body=body, ball=(bx, by), ball_vel=(-0.5, 0.0)))
+    name, args = cmd_of(cmds)
+    if name == "catch":
+        assert in_catch_area(px, py, body, args[0], bx, by)
+    else:  # only when the ball is out of the reachable rectangle (behind the goalie's shoulder line)
+        rel = (ang - body + 180.0) % 360.0 - 180.0
+        out_of_reach = not any(in_catch_area(px, py, body, d, bx, by) for d in (-90.0, 90.0))
+        assert (abs(rel) > 90.0 and out_of_reach) or name == "kick"
+
+
+def test_goalie_does_not_catch_outside_its_area_or_after_a_teammates_pass() -> None:
+    a = agent(1, goalie=True)
+    cmds = a.decide_view(view(x=-30.0, y=0.0, ball=(-29.5, 0.0)))
+    assert cmd_of(cmds)[0] != "catch"
+    b = agent(1, goalie=True)
+    # a teammate at (-39.6, 0) kicks the resting ball towards the goalie; it rolls to him
+    team = (mate(2, -39.6, 0.0),)
+    b.decide_view(view(x=-48.0, y=0.0, ball=(-40.0, 0.0), teammates=team))
+    bx, vx = -40.0, -1.3
+    cmds: list[str] = []
+    while bx > -47.4:
+        bx += vx
+        vx *= 0.94
+        cmds = b.decide_view(view(x=-48.0, y=0.0, ball=(bx, 0.0), ball_vel=(vx, 0.0), teammates=team))
+        assert cmd_of(cmds)[0] != "catch", bx
+    # the same ball kicked by an opponent is caught
+    c = agent(1, goalie=True)
+    opp = (PlayerInfo(9, -39.6, 0.0),)
+    c.decide_view(view(x=-48.0, y=0.0, ball=(-40.0, 0.0), opponents=opp))
+    bx, vx = -40.0, -1.3
+    names = []
+    while bx > -47.4:
+        bx += vx
+        vx *= 0.94
+        names.append(cmd_of(c.decide_view(view(x=-48.0, y=0.0, ball=(bx, 0.0), ball_vel=(vx, 0.0),
+                                                opponents=opp)))[0])
+    assert "catch" in names
+
+
+def test_goalie_guard_point_is_on_the_ball_goal_line_and_in_front_of_the_goal() -> None:
+    for ball in ((0.0, 0.0), (-30.0, 20.0), (-40.0, -10.0), (-50.0, 30.0)):
+        gx, gy = gk.guard_point(ball)
+        assert -52.5 < gx <= -44.5 and abs(gy) <= 8.01
+        # between the goal mouth and the ball: the ball-side of the goal line, towards the ball
+        assert (ball[1] - 0.0) * gy >= 0.0
+
+
+def test_catch_dir_none_when_out_of_reach() -> None:
+    assert gk.catch_dir(-48.0, 0.0, 0.0, (-46.0, 0.0)) is None
+    assert gk.catch_dir(-48.0, 0.0, 0.0, (-47.0, 0.0)) == pytest.approx(0.0)
+
+
+# ---- our restart: the nearest player goes to the ball and kicks in time ------------------------------
+
+def step(x: float, y: float, vx: float, vy: float, body: float, cmd: str) -> tuple[float, ...]:
+    """Doc §5.1 movement (type 0, effort 1): dash accel, speed cap 1.05, decay 0.4; turn / (1 + 5 v)."""
+    n = cmd.strip("()").split()
+    speed = math.hypot(vx, vy)
+    if n[0] == "dash":
+        p, d = float(n[1]), float(n[2]) if len(n) > 2 else 0.0
+        a = abs(d)
+        rate = 1.0 - 0.6 * a / 90.0 if a <= 90.0 else 0.4 + 0.3 * (a - 90.0) / 90.0
+        acc = min(1.0, p * 0.006 * rate)
+        ang = math.radians(body + d)
+        vx, vy = vx + acc * math.cos(ang), vy + acc * math.sin(ang)
+        s = math.hypot(vx, vy)
+        if s > 1.05:
+            vx, vy = vx * 1.05 / s, vy * 1.05 / s
+    elif n[0] == "turn":
+        body = (body + float(n[1]) / (1.0 + 5.0 * speed) + 180.0) % 360.0 - 180.0
+    return x + vx, y + vy, vx * 0.4, vy * 0.4, body
+
+
+@pytest.mark.parametrize("mode", ["free_kick_l", "kick_in_l", "corner_kick_l", "indirect_free_kick_l"])
+def test_our_restart_nearest_player_goes_to_the_ball_and_kicks_within_the_limit(mode: str) -> None:
+    a = agent(8)
+    ball = (10.0, 20.0) if mode != "corner_kick_l" else (51.5, 33.0)
+    x, y, vx, vy, body = ball[0] - 12.0, ball[1] - 6.0, 0.0, 0.0, 90.0
+    mates = (mate(7, ball[0] - 25.0, ball[1] - 20.0), mate(9, ball[0] + 5.0, ball[1] - 25.0))
+    kicked = None
+    for cycle in range(100):
+        cmds = a.decide_view(view(play_mode=mode, x=x, y=y, vx=vx, vy=vy, body=body, ball=ball,
+                                  teammates=mates))
+        name, _ = cmd_of(cmds)
+        if name == "kick":
+            assert math.hypot(ball[0] - x, ball[1] - y) <= KICKABLE
+            kicked = cycle
+            break
+        x, y, vx, vy, body = step(x, y, vx, vy, body, cmds[0])
+    assert kicked is not None and kicked < 80  # well before drop_ball_time (100 cycles)
+
+
+def test_not_the_nearest_means_no_restart_kick() -> None:
+    a = agent(8)
+    cmds = a.decide_view(view(play_mode="free_kick_l", x=9.5, y=20.0, ball=(10.0, 20.0),
+                              teammates=(mate(7, 10.2, 20.0),)))
+    assert cmd_of(cmds)[0] != "kick"
+
+
+def test_the_kick_off_taker_is_fixed_by_role() -> None:
+    takers = [u for u in range(2, 12) if agent(u).kick_off_taker == u]
+    assert takers == [int(np.argmin(np.hypot(HOME[1:, 0], HOME[1:, 1]))) + 2]
+
+
+# ---- without the ball -----------------------------------------------------------------------------------
+
+def test_waiting_forward_is_capped_at_the_offside_line() -> None:
+    a = agent(9)
+    opps = (PlayerInfo(1, 50.0, 0.0, goalie=True), PlayerInfo(2, 12.0, 0.0), PlayerInfo(3, 14.0, 5.0))
+    # ball at our midfield, teammate 8 has it: our ball; the formation target of 9 is -3 + 0.5*20 = 7 ...
+    # ... moved to x = 30 by a large gain formation
+    forms = {"before_kick_off": Linear(0.0), "normal": Linear(2.0)}
+    b = Agent(forms, unum=9, positioning_only=False)
+    for ag in (a, b):
+        ag.decide_view(view(x=5.0, y=0.0, ball=(20.0, 0.0), teammates=(mate(8, 20.3, 0.0),), opponents=opps))
+        tx, _ = ag.last_target
+        line = max(sorted((o.x for o in opps), reverse=True)[1], 20.0, 0.0)  # second-last opponent / ball
+        assert tx <= line - 0.5 + 1e-9, (tx, line)
+
+
+def test_defender_marks_goal_side_of_a_dangerous_opponent() -> None:
+    a = agent(2)
+    opp = PlayerInfo(9, -30.0, -12.0)
+    a.decide_view(view(x=-34.0, y=-10.0, ball=(-10.0, 10.0), teammates=(mate(8, -30.0, 25.0),),
+                       opponents=(opp, PlayerInfo(7, -10.5, 10.0))))
+    tx, ty = a.last_target
+    # goal-side: nearer our goal centre than the opponent, within 2 m of him
+    assert math.hypot(tx + 52.5, ty) < math.hypot(opp.x + 52.5, opp.y)
+    assert math.hypot(tx - opp.x, ty - opp.y) < 2.0
+
+
+def test_situation_split_and_formation_names() -> None:
+    assert sit.split("free_kick_l", "l") == ("free_kick", True)
+    assert sit.split("goal_kick_their", "l") == ("goal_kick", False)
+    assert sit.split("goal_r_2", "l") == ("goal", False)
+    assert sit.split("play_on", "r") == ("play_on", None)
+    assert sit.formation_situation("kick_in", True, True) == "kick_in_our"
+    assert sit.formation_situation("offside", True, False) == "setplay_their"  # we offended: their free kick
+    assert sit.formation_situation("play_on", None, False) == "defense"
+    forms = {"normal": 1, "setplay_our": 2}
+    assert sit.resolve(forms, "kick_in_our") == 2 and sit.resolve(forms, "goal_kick_their") == 1
+
+
+def test_view_narrows_near_the_ball() -> None:
+    a = agent(7)
+    cmds = a.decide_view(view(x=0.0, y=0.0, ball=(3.0, 0.0), view_width="normal"))
+    assert "(change_view narrow)" in cmds
+    cmds = a.decide_view(view(x=0.0, y=0.0, ball=(40.0, 0.0), view_width="narrow"))
+    assert "(change_view normal)" in cmds
