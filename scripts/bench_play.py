@@ -1,0 +1,164 @@
+#!/usr/bin/env python3
+"""Play benchmark: N synch halves of Delaunay FC against itself or helios-base, then the match figures.
+
+    python scripts/bench_play.py [--halves N] [--cycles C] [--opponent self|helios] [--log-dir DIR]
+
+Per half and in total: score, shots/passes (team.replay.stats), the metres each of our players ran (min),
+cycles any of our players stood outside the pitch (max per player), our set plays and how many of them ran
+into the server's time limit (a drop_ball right after them), and Python exceptions in our player logs.
+"""
+
+from __future__ import annotations
+
+import argparse
+import itertools
+import math
+import re
+import sys
+import tempfile
+from dataclasses import dataclass, field
+from pathlib import Path
+
+HELIOS = "/opt/src/helios-base/src/start.sh -h {host} -p {port} -t {team}"
+SETPLAYS = ("kick_off", "free_kick", "kick_in", "corner_kick", "goal_kick", "indirect_free_kick")
+JUMP = 3.0  # m per cycle: a larger displacement is a move / the referee's push, not running
+_REF = re.compile(r"^(\d+),(\d+)\t\(referee (\S+)\)")
+
+
+@dataclass
+class Half:
+    """Figures of one half, for the left team (ours)."""
+
+    ours: int = 0
+    theirs: int = 0
+    run_min: float = 0.0  # metres, least running player of ours
+    run_mean: float = 0.0
+    outside_max: int = 0  # cycles outside the pitch, worst player of ours
+    setplays: int = 0  # our set plays (kick-offs, free kicks, kick-ins, corners, goal kicks)
+    stalled: int = 0  # ... of which ended in drop_ball (not taken within the limit)
+    slowest: int = 0  # cycles of our slowest set play until the next mode
+    exceptions: int = 0
+    shots: int = 0
+    passes: int = 0
+    notes: list[str] = field(default_factory=list)
+
+
+def run_figures(rcg: Path, side: str = "l") -> tuple[list[float], list[int]]:
+    """Metres run and cycles outside the pitch for each of the side's 11 players (from the rcg)."""
+    from team.replay.rcg import read_rcg, slot_index
+
+    slots = [slot_index(side, u) for u in range(1, 12)]
+    run = [0.0] * 11
+    out = [0] * 11
+    prev = None
+    last_time = -1
+    for f in read_rcg(rcg):
+        pos = f.pos
+        if prev is not None:
+            for i, s in enumerate(slots):
+                d = math.hypot(pos[s][0] - prev[s][0], pos[s][1] - prev[s][1])
+                if d < JUMP:
+                    run[i] += d
+        if f.time != last_time or f.stime == 0:
+            for i, s in enumerate(slots):
+                if abs(pos[s][0]) > 52.5 or abs(pos[s][1]) > 34.0:
+                    out[i] += 1
+        prev, last_time = pos.copy(), f.time
+    return run, out
+
+
+def setplay_figures(rcl: Path, side: str = "l") -> tuple[int, int, int]:
+    """(our set plays, those followed by drop_ball, longest duration in cycles) from the referee lines."""
+    events = []
+    with open(rcl, encoding="utf-8", errors="replace") as fh:
+        for line in fh:
+            m = _REF.match(line)
+            if m:
+                events.append((int(m.group(1)), m.group(3)))
+    n = stalled = longest = 0
+    for (t, mode), nxt in itertools.pairwise(events):
+        if not any(mode == f"{b}_{side}" for b in SETPLAYS):
+            continue
+        n += 1
+        longest = max(longest, nxt[0] - t)
+        if nxt[1] == "drop_ball":
+            stalled += 1
+    return n, stalled, longest
+
+
+def exceptions_in(log_dir: Path, team: str) -> int:
+    """Tracebacks in our players' stderr/log files."""
+    count = 0
+    for p in list(log_dir.glob(f"{team}-*.err")) + list(log_dir.glob(f"{team}-*.log")):
+        count += p.read_text(errors="replace").count("Traceback")
+    return count
+
+
+def play_half(cycles: int, log_dir: Path, opponent: str) -> Half:
+    """One half and its figures."""
+    from team.match import run_match
+    from team.replay.stats import match_stats
+
+    kw = {"right": HELIOS, "right_name": "HELIOS_base"} if opponent == "helios" else {}
+    result = run_match(cycles, log_dir, synch=True, connect_timeout=120.0, **kw)
+    h = Half(result.score_left, result.score_right, notes=list(result.notes))
+    if result.rcg is not None:
+        run, out = run_figures(result.rcg)
+        h.run_min, h.run_mean, h.outside_max = min(run), sum(run) / len(run), max(out)
+        try:
+            st = match_stats(result.rcg, result.rcl, strict=False)
+            h.shots, h.passes = st.left.shots, st.left.passes
+        except (ValueError, OSError) as exc:  # the stats are extras; the bench figures stand without them
+            h.notes.append(f"stats: {exc}")
+    if result.rcl is not None:
+        h.setplays, h.stalled, h.slowest = setplay_figures(result.rcl)
+    h.exceptions = exceptions_in(log_dir, result.left)
+    return h
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Run the halves and print the figures."""
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--halves", type=int, default=1, help="number of halves (default 1)")
+    p.add_argument("--cycles", type=int, default=3000, help="cycles per half (default 3000)")
+    p.add_argument("--opponent", choices=("self", "helios"), default="self", help="right team")
+    p.add_argument("--log-dir", default=None, help="keep the logs here (default: a temporary directory)")
+    args = p.parse_args(argv)
+    if args.halves < 1 or args.cycles < 100:
+        print("bench_play: --halves must be >= 1 and --cycles >= 100", file=sys.stderr)
+        return 2
+    if args.opponent == "helios" and not Path(HELIOS.split()[0]).is_file():
+        print(f"bench_play: helios-base not found at {HELIOS.split()[0]}", file=sys.stderr)
+        return 2
+    from team.match import MatchError
+
+    halves: list[Half] = []
+    with tempfile.TemporaryDirectory(prefix="dfc-play-") as tmp:
+        root = Path(args.log_dir or tmp)
+        for i in range(args.halves):
+            try:
+                h = play_half(args.cycles, root / f"half{i + 1}", args.opponent)
+            except MatchError as exc:
+                print(f"bench_play: half {i + 1}: {exc}", file=sys.stderr)
+                return 2
+            halves.append(h)
+            print(f"half {i + 1}: {h.ours}-{h.theirs}  shots {h.shots} passes {h.passes}  run min/mean "
+                  f"{h.run_min:.0f}/{h.run_mean:.0f} m  outside max {h.outside_max} cycles  set plays "
+                  f"{h.setplays} (drop_ball {h.stalled}, slowest {h.slowest} cycles)  "
+                  f"exceptions {h.exceptions}" + (f"  notes: {'; '.join(h.notes)}" if h.notes else ""),
+                  flush=True)
+    n = len(halves)
+    scale = 3000.0 / args.cycles
+    print(f"opponent: {args.opponent}, {n} half/halves of {args.cycles} cycles (synch)")
+    print(f"goals per half (scaled to 3000 cycles): scored {sum(h.ours for h in halves) / n * scale:.2f}, "
+          f"conceded {sum(h.theirs for h in halves) / n * scale:.2f}")
+    print(f"least running player: {min(h.run_min for h in halves) * scale:.0f} m per half (target >= 500)")
+    print(f"worst time outside the pitch: {max(h.outside_max for h in halves)} cycles (target <= 50)")
+    print(f"our set plays: {sum(h.setplays for h in halves)}, ended in drop_ball: "
+          f"{sum(h.stalled for h in halves)}, slowest {max(h.slowest for h in halves)} cycles")
+    print(f"python exceptions in player logs: {sum(h.exceptions for h in halves)}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
