@@ -23,7 +23,7 @@ from team.behaviors import setplay as sp
 from team.behaviors import situation as sit
 from team.behaviors import with_ball as wb
 from team.behaviors import without_ball as nb
-from team.body import DEFAULT_BODY, BodyParams
+from team.body import DEFAULT_BODY, BodyParams, max_dash_power
 from team.geometry import DEG, RAD, clamp, normalize_angle
 from team.skills.move_to import move_to
 from team.tactics.snapshot import PlayerInfo
@@ -45,6 +45,12 @@ OWN_HALF_X = -0.5  # keep x <= this while the clock is stopped before a kick-off
 NARROW_DIST = 20.0  # m: narrow view (a see every cycle) when the ball is nearer than this
 MARKER_ROLE_X = -15.0  # rows whose kick-off spot lies behind this x mark (defenders)
 POSITIONING_ENV = "DELAUNAY_POSITIONING_ONLY"
+URGENT_BALL_DIST = 20.0  # m: players nearer the ball than this run at full power
+URGENT_X = -25.0  # markers and the goalie run at full power while the ball is behind this x
+STAMINA_FREE = 6000.0  # above this stamina every move may use full power
+CRUISE_POWER = 55.0  # dash power cap of non-urgent moves (about what the stamina recovers per cycle)
+MAX_TOLERANCE = 2.5  # m: arrive radius far from the ball (no dithering around a drifting target)
+SMALL_TURN = 20.0  # deg: a chase turn smaller than this becomes a dash in that direction
 GOALIE_RUSH_SLACK = 3  # cycles: the goalie goes for a ball in his area he reaches at most this much later
 GOALIE_RUSH = 9.0  # m: ... and for any ball in his area this near
 PRESSERS = 2  # their ball in our half: the chaser and the next nearest field player close the ball down
@@ -434,7 +440,13 @@ class Agent:
 
     def _go_or_face(self, v: View, tx: float, ty: float, ball: tuple[float, float], tag: str,
                     sprint: bool = False) -> str:
-        cmd = self._go(v, tx, ty, sprint=sprint)
+        """Walk/run to (tx, ty) (power by urgency and stamina), else face the ball."""
+        bd = math.hypot(ball[0] - v.x, ball[1] - v.y)
+        urgent = sprint or bd < URGENT_BALL_DIST or (ball[0] < URGENT_X and tag in ("mark", "guard"))
+        power = 100.0 if urgent or v.stamina > STAMINA_FREE else CRUISE_POWER
+        tol = ARRIVE_TOLERANCE if urgent else min(MAX_TOLERANCE, ARRIVE_TOLERANCE + bd / 25.0)
+        cmd = move_to(v.x, v.y, v.vx, v.vy, v.body, tx, ty, stamina=v.stamina, effort=v.effort, p=self._p,
+                      tolerance=tol, max_power=power)
         self.last_action = tag
         self.last_target = (tx, ty)
         if cmd is None:
@@ -506,7 +518,7 @@ class Agent:
         else:
             chaser = nb.i_chase(r, self.unum)
         if chaser:
-            cmd = nb.chase(ball, v.ball_vel, me, p, v.effort)
+            cmd = self._chase_cmd(v, ball, v.ball_vel)
             self.last_action = "chase"
             if cmd is not None:
                 return cmd
@@ -531,6 +543,23 @@ class Agent:
         log.info("%s %s: %s -> %s (%s)", mode, self.unum, action.kind, cmd, action.reason)
         return cmd
 
+    def _chase_cmd(self, v: View, ball: tuple[float, float], vel: tuple[float, float]) -> str | None:
+        """The skills' chase command, with small turns replaced by an omni-directional dash (v19 dashes
+        off-axis at a small loss; a turn costs a whole cycle of running)."""
+        cmd = nb.chase(ball, vel, (v.x, v.y, v.vx, v.vy, v.body), self._p, v.effort)
+        if cmd is not None and cmd.startswith("(turn "):
+            moment = float(cmd[6:-1])
+            angle = moment / (1.0 + self._p.inertia_moment * math.hypot(v.vx, v.vy))
+            if abs(angle) < SMALL_TURN:
+                cmd = f"(dash 100 {round(angle):d})"
+        if cmd is not None and cmd.startswith("(dash "):
+            # keep the stamina above the recovery threshold (sprint only near our goal)
+            power, direction = cmd[6:-1].split()
+            limit = max_dash_power(v.stamina, self._p, sprint=ball[0] < URGENT_X)
+            if float(power) > limit:
+                cmd = f"(dash {_fmt(max(limit, 0.0))} {direction})"
+        return cmd
+
     def _our_restart(self, v: View, ball: tuple[float, float], base: str, dist: float, mode: str) -> str:
         goalie_ball = self._goalie_ball and base == "free_kick"
         taker = sp.is_taker(base, self.unum, self.goalie, dist, v.teammates, ball, self.kick_off_taker,
@@ -542,7 +571,7 @@ class Agent:
                 self.last_action = "wait"
                 return self._turn_to(v, 52.5, 0.0)[0] if not goalie_ball else "(turn 0)"
             return self._with_ball(v, ball, mode, single=True)
-        cmd = nb.chase(ball, (0.0, 0.0), (v.x, v.y, v.vx, v.vy, v.body), self._p, v.effort)
+        cmd = self._chase_cmd(v, ball, (0.0, 0.0))
         self.last_action = "to_ball"
         if cmd is not None:
             return cmd
