@@ -50,6 +50,7 @@ URGENT_X = -25.0  # markers and the goalie run at full power while the ball is b
 STAMINA_FREE = 6000.0  # above this stamina every move may use full power
 CRUISE_POWER = 55.0  # dash power cap of non-urgent moves (about what the stamina recovers per cycle)
 MAX_TOLERANCE = 2.5  # m: arrive radius far from the ball (no dithering around a drifting target)
+KICK_PRED_CYCLES = 10  # cycles our own kick's prediction replaces an unseen ball
 SMALL_TURN = 20.0  # deg: a chase turn smaller than this becomes a dash in that direction
 GOALIE_RUSH_SLACK = 3  # cycles: the goalie goes for a ball in his area he reaches at most this much later
 GOALIE_RUSH = 9.0  # m: ... and for any ball in his area this near
@@ -278,6 +279,8 @@ class Agent:
         self._last_touch_ours = False  # the last kick we saw was made by a teammate (back-pass rule)
         self._prev_ball_vel = (0.0, 0.0)
         self._prev_ball_pos: tuple[float, float] | None = None
+        self._kick_pred: tuple[tuple[float, float], tuple[float, float]] | None = None
+        self._kick_pred_age = 0
         self._cycle = 0
         self.last_action = ""  # short tag of the last decision (logs and tests)
         self.last_target = (0.0, 0.0)  # where the last positioning decision went
@@ -361,6 +364,7 @@ class Agent:
         """Pure decision on a View snapshot: [body command, optional (turn_neck A), optional change_view]."""
         self._p = v.params or self.body
         self._cycle += 1
+        v = self._with_own_kick(v)
         if self._catch_ban > 0:
             self._catch_ban -= 1
         ball = v.ball if v.ball is not None else self.last_ball
@@ -388,6 +392,9 @@ class Agent:
             body_cmd = self._play(v, ball)
             body_after = self._body_after(v, body_cmd)
         self._track_touch(v)
+        if body_cmd.startswith("(kick ") and v.ball is not None:
+            self._kick_pred = wb.kick_effect(v.x, v.y, v.body, v.ball, v.ball_vel, body_cmd, self._p)
+            self._kick_pred_age = 0
         if log.isEnabledFor(logging.DEBUG):
             where = None if v.ball is None else f"({v.ball[0]:.1f}, {v.ball[1]:.1f})"
             log.debug("%s %s pos (%.1f, %.1f) ball %s: %s %s", v.play_mode, self.unum, v.x, v.y, where,
@@ -400,6 +407,20 @@ class Agent:
         if view is not None:
             out.append(view)
         return out
+
+    def _with_own_kick(self, v: View) -> View:
+        """The view with the ball moved by our own last kick while the ball has not been seen since (the
+        world model learns of our kicks only from the next sighting: without this we kick thin air)."""
+        pred = self._kick_pred
+        if pred is None:
+            return v
+        (px, py), (pvx, pvy) = pred
+        self._kick_pred_age += 1
+        if (v.ball is not None and v.ball_seen_ago == 0) or self._kick_pred_age > KICK_PRED_CYCLES:
+            self._kick_pred = None
+            return v
+        self._kick_pred = ((px + pvx, py + pvy), (pvx * BALL_DECAY, pvy * BALL_DECAY))
+        return v._replace(ball=(px, py), ball_vel=(pvx, pvy), ball_seen_ago=0)
 
     def _kick_off_position(self, v: View, kicking: bool, ball: tuple[float, float]) -> tuple[str, float]:
         hx, hy = self.kick_off_home

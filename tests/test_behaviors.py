@@ -303,3 +303,15 @@ def test_view_narrows_near_the_ball() -> None:
     assert "(change_view narrow)" in cmds
     cmds = a.decide_view(view(x=0.0, y=0.0, ball=(40.0, 0.0), view_width="narrow"))
     assert "(change_view normal)" in cmds
+
+
+def test_after_our_kick_an_unseen_ball_is_where_the_kick_sent_it() -> None:
+    """The world model learns of our kick only from the next sighting; until then the agent must not kick
+    the (believed, stale) ball at its feet again."""
+    a = agent(11)
+    v = view(x=38.0, y=0.0, body=0.0, ball=(38.6, 0.0))
+    first = a.decide_view(v)
+    assert cmd_of(first)[0] == "kick"
+    stale = v._replace(ball_seen_ago=1)  # same belief, not seen this cycle
+    again = a.decide_view(stale)
+    assert cmd_of(again)[0] != "kick"

@@ -38,7 +38,7 @@ def catch_dir(x: float, y: float, body: float, ball: tuple[float, float]) -> flo
         clamped = math.copysign(90.0, rel)
         lateral = d * math.sin(math.radians(rel - clamped))
         along = d * math.cos(math.radians(rel - clamped))
-        if along < 0.0 or abs(lateral) > CATCH_HALF_W - CATCH_SAFETY:
+        if along < CATCH_SAFETY or abs(lateral) > CATCH_HALF_W - CATCH_SAFETY:
             return None
         return clamped
     return rel

@@ -70,3 +70,28 @@ def clear_kick(x: float, y: float, body: float, ball: tuple[float, float], ball_
     if plan is None:
         return kick_command(100.0, normalize_angle(ang - body))
     return plan.command
+
+
+def kick_effect(x: float, y: float, body: float, ball: tuple[float, float], ball_vel: tuple[float, float],
+                cmd: str, params: Any) -> tuple[tuple[float, float], tuple[float, float]] | None:
+    """Expected ball (position, velocity) one step after ``cmd`` = ``(kick P D)`` (doc §5.3, no noise):
+    the world model does not know our own kicks until it sees the ball again. None for other commands."""
+    if not cmd.startswith("(kick "):
+        return None
+    kp = kick_params(params)
+    try:
+        power, direction = (float(a) for a in cmd[6:-1].split())
+    except ValueError:
+        return None
+    dx, dy = ball[0] - x, ball[1] - y
+    gap = max(0.0, math.hypot(dx, dy) - kp.player_size - kp.ball_size)
+    rel = abs(normalize_angle(math.atan2(dy, dx) * RAD - body)) if (dx or dy) else 0.0
+    ep = power * kp.kick_power_rate * (1.0 - 0.25 * rel / 180.0 - 0.25 * gap / kp.kickable_margin)
+    ep = max(-kp.accel_max, min(kp.accel_max, ep))
+    a = math.radians(body + direction)
+    vx, vy = ball_vel[0] + ep * math.cos(a), ball_vel[1] + ep * math.sin(a)
+    s = math.hypot(vx, vy)
+    if s > kp.speed_max:
+        vx, vy = vx * kp.speed_max / s, vy * kp.speed_max / s
+    pos = (ball[0] + vx, ball[1] + vy)
+    return pos, (vx * kp.ball_decay, vy * kp.ball_decay)
