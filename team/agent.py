@@ -52,8 +52,7 @@ CRUISE_POWER = 55.0  # dash power cap of non-urgent moves (about what the stamin
 MAX_TOLERANCE = 2.5  # m: arrive radius far from the ball (no dithering around a drifting target)
 KICK_PRED_CYCLES = 10  # cycles our own kick's prediction replaces an unseen ball
 SMALL_TURN = 20.0  # deg: a chase turn smaller than this becomes a dash in that direction
-GOALIE_RUSH_SLACK = 3  # cycles: the goalie goes for a ball in his area he reaches at most this much later
-GOALIE_RUSH = 9.0  # m: ... and for any ball in his area this near
+GOALIE_RUSH = 4.0  # m: the goalie goes for balls in his area he reaches first, or this near and 1 cycle late
 PRESSERS = 2  # their ball in our half: the chaser and the next nearest field player close the ball down
 PRESS_X = 0.0
 PRESS_DIST = 1.2  # m goal-side of the ball
@@ -535,7 +534,8 @@ class Agent:
             n = min(r.me, 40)
             fx = ball[0] + v.ball_vel[0] * (1 - BALL_DECAY**n) / (1 - BALL_DECAY)
             fy = ball[1] + v.ball_vel[1] * (1 - BALL_DECAY**n) / (1 - BALL_DECAY)
-            chaser = gk.in_our_area(fx, fy, 1.0) and (r.me <= r.opp + GOALIE_RUSH_SLACK or dist < GOALIE_RUSH)
+            first = r.me < r.opp or (dist < GOALIE_RUSH and r.me <= r.opp + 1)
+            chaser = first and gk.in_our_area(fx, fy, 1.0)
         else:
             chaser = nb.i_chase(r, self.unum)
         if chaser:

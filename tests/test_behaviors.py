@@ -274,12 +274,24 @@ def test_waiting_forward_is_capped_at_the_offside_line() -> None:
         assert tx <= line - 0.5 + 1e-9, (tx, line)
 
 
-def test_defender_marks_goal_side_of_a_dangerous_opponent() -> None:
-    a = agent(2)
+def test_one_defender_marks_goal_side_of_a_dangerous_opponent() -> None:
     opp = PlayerInfo(9, -30.0, -12.0)
-    a.decide_view(view(x=-34.0, y=-10.0, ball=(-10.0, 10.0), teammates=(mate(8, -30.0, 25.0),),
-                       opponents=(opp, PlayerInfo(7, -10.5, 10.0))))
-    tx, ty = a.last_target
+    ball = (-10.0, 10.0)
+    marking = []
+    for unum in range(2, 12):
+        a = agent(unum)
+        # every player at its formation target, the ball with an opponent: their ball
+        hx, hy = HOME[unum - 1] + 0.5 * np.asarray(ball)
+        a.decide_view(view(x=float(hx), y=float(hy), ball=ball, opponents=(opp, PlayerInfo(7, -10.5, 10.0)),
+                           teammates=(mate(8, -30.0, 25.0),)))
+        if a.last_action == "mark":
+            marking.append((unum, a.last_target))
+    assert len(marking) == 1, marking
+    unum, (tx, ty) = marking[0]
+    # the marker is the defender (kick-off spot behind x = -15) whose formation target is nearest the opponent
+    markers = [u for u in range(2, 12) if HOME[u - 1][0] < -15.0]
+    targets = {u: HOME[u - 1] + 0.5 * np.asarray(ball) for u in markers}
+    assert unum == min(markers, key=lambda u: math.hypot(*(targets[u] - (opp.x, opp.y))))
     # goal-side: nearer our goal centre than the opponent, within 2 m of him
     assert math.hypot(tx + 52.5, ty) < math.hypot(opp.x + 52.5, opp.y)
     assert math.hypot(tx - opp.x, ty - opp.y) < 2.0

@@ -45,12 +45,12 @@ def catch_dir(x: float, y: float, body: float, ball: tuple[float, float]) -> flo
 
 
 def guard_point(ball: tuple[float, float]) -> tuple[float, float]:
-    """Where the goalie waits: on the segment goal centre -> ball, 2.5 .. 7 m out, shifted to the near post
+    """Where the goalie waits: on the segment goal centre -> ball, 2 .. 5 m out, shifted to the near post
     when the ball is wide; kept inside the goal area's depth and between the posts (+1 m)."""
     bx, by = ball
     dx, dy = bx - GOAL_X, by
     dist = math.hypot(dx, dy)
-    depth = min(7.0, max(2.5, 0.15 * dist + 1.0))
+    depth = min(5.0, max(2.0, 0.1 * dist + 1.0))
     if dist < 1e-6:
         return (GOAL_X + depth, 0.0)
     # aim point between the goal centre and the near post, more to the post the wider the angle

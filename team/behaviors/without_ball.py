@@ -17,7 +17,7 @@ from team.tactics.tackle import danger_at, tackle_probability, tackle_worth_it
 
 MIN_CONF = 0.3  # teammates/opponents with a lower track confidence are ignored for the race
 REACH_HORIZON = 60  # cycles searched for teammates/opponents
-MARK_RADIUS = 15.0  # m around a defender's formation target in which he looks for an opponent to mark
+MARK_RADIUS = 18.0  # m around a defender's formation target in which he looks for an opponent to mark
 MARK_DIST = 1.5
 OFFSIDE_MARGIN = 1.0
 TACKLE_DIST = 2.0
@@ -92,25 +92,25 @@ def offside_cap(tx: float, ty: float, opps: Sequence[Any], ball_x: float) -> tup
 
 def assign_marks(targets: Sequence[tuple[float, float]], markers: Sequence[int], opps: Sequence[Any],
                  ball: tuple[float, float]) -> dict[int, tuple[float, float]]:
-    """Greedy marking: each marker row (in order) takes the most dangerous free opponent within MARK_RADIUS of
-    its formation target and goes goal-side of him. Every player computes the same assignment."""
-    taken: set[int] = set()
+    """Marking by danger: the opponents nearest our goal (team.tactics.mark.danger, field players known
+    well enough, not far beyond the ball) are taken in order, each by the free marker whose formation
+    target is nearest him (within MARK_RADIUS), who goes goal-side of him. Every player computes the same
+    assignment from (nearly) the same picture."""
+    ranked = sorted(
+        (o for o in opps if o.conf >= MIN_CONF and not o.goalie and o.x < ball[0] + 15.0 and o.x < 10.0),
+        key=lambda o: -danger(o.x, o.y, ball[0], ball[1]),
+    )
+    free = list(markers)
     out: dict[int, tuple[float, float]] = {}
-    for row in markers:
-        tx, ty = targets[row]
-        best = None
-        for i, o in enumerate(opps):
-            if i in taken or o.conf < MIN_CONF or o.goalie:
-                continue
-            d = math.hypot(o.x - tx, o.y - ty)
-            if d > MARK_RADIUS or o.x > ball[0] + 10.0:
-                continue
-            score = danger(o.x, o.y, ball[0], ball[1]) - 0.01 * d
-            if best is None or score > best[0]:
-                best = (score, i, o)
-        if best is not None:
-            taken.add(best[1])
-            out[row] = mark_point(best[2].x, best[2].y, MARK_DIST)
+    for o in ranked:
+        if not free:
+            break
+        best = min(free, key=lambda r: math.hypot(targets[r][0] - o.x, targets[r][1] - o.y))
+        tx, ty = targets[best]
+        if math.hypot(tx - o.x, ty - o.y) > MARK_RADIUS:
+            continue
+        free.remove(best)
+        out[best] = mark_point(o.x, o.y, MARK_DIST)
     return out
 
 
