@@ -561,7 +561,8 @@ class Agent:
             cmd = wb.clear_kick(v.x, v.y, v.body, ball, v.ball_vel, self._p, v.vx, v.vy)
         else:
             cmd = wb.kick_for(action, v.x, v.y, v.vx, v.vy, v.body, ball, v.ball_vel, self._p, single)
-        log.info("%s %s: %s -> %s (%s)", mode, self.unum, action.kind, cmd, action.reason)
+        log.info("%s %s at (%.1f, %.1f): %s -> %s (%s)", mode, self.unum, v.x, v.y, action.kind, cmd,
+                 action.reason)
         return cmd
 
     def _chase_cmd(self, v: View, ball: tuple[float, float], vel: tuple[float, float]) -> str | None:
