@@ -3,7 +3,8 @@
 
     python scripts/bench_play.py [--halves N] [--cycles C] [--opponent self|helios] [--log-dir DIR]
 
-Per half and in total: score, shots/passes (team.replay.stats), the metres each of our players ran (min),
+Per half and in total: score, shots/passes (team.replay.stats), the metres our field players ran (least, mean)
+and the goalie,
 cycles any of our players stood outside the pitch (max per player), our set plays and how many of them ran
 into the server's time limit (a drop_ball right after them), and Python exceptions in our player logs.
 """
@@ -31,8 +32,9 @@ class Half:
 
     ours: int = 0
     theirs: int = 0
-    run_min: float = 0.0  # metres, least running player of ours
+    run_min: float = 0.0  # metres, least running field player of ours
     run_mean: float = 0.0
+    run_goalie: float = 0.0
     outside_max: int = 0  # cycles outside the pitch, worst player of ours
     setplays: int = 0  # our set plays (kick-offs, free kicks, kick-ins, corners, goal kicks)
     stalled: int = 0  # ... of which ended in drop_ball (not taken within the limit)
@@ -104,7 +106,8 @@ def play_half(cycles: int, log_dir: Path, opponent: str) -> Half:
     h = Half(result.score_left, result.score_right, notes=list(result.notes))
     if result.rcg is not None:
         run, out = run_figures(result.rcg)
-        h.run_min, h.run_mean, h.outside_max = min(run), sum(run) / len(run), max(out)
+        h.run_goalie, h.run_min, h.run_mean = run[0], min(run[1:]), sum(run[1:]) / 10.0
+        h.outside_max = max(out)
         try:
             st = match_stats(result.rcg, result.rcl, strict=False)
             h.shots, h.passes = st.left.shots, st.left.passes
@@ -142,8 +145,9 @@ def main(argv: list[str] | None = None) -> int:
                 print(f"bench_play: half {i + 1}: {exc}", file=sys.stderr)
                 return 2
             halves.append(h)
-            print(f"half {i + 1}: {h.ours}-{h.theirs}  shots {h.shots} passes {h.passes}  run min/mean "
-                  f"{h.run_min:.0f}/{h.run_mean:.0f} m  outside max {h.outside_max} cycles  set plays "
+            print(f"half {i + 1}: {h.ours}-{h.theirs}  shots {h.shots} passes {h.passes}  field run min/mean "
+                  f"{h.run_min:.0f}/{h.run_mean:.0f} m, goalie {h.run_goalie:.0f} m  "
+                  f"outside max {h.outside_max} cycles  set plays "
                   f"{h.setplays} (drop_ball {h.stalled}, slowest {h.slowest} cycles)  "
                   f"exceptions {h.exceptions}" + (f"  notes: {'; '.join(h.notes)}" if h.notes else ""),
                   flush=True)
@@ -152,7 +156,10 @@ def main(argv: list[str] | None = None) -> int:
     print(f"opponent: {args.opponent}, {n} half/halves of {args.cycles} cycles (synch)")
     print(f"goals per half (scaled to 3000 cycles): scored {sum(h.ours for h in halves) / n * scale:.2f}, "
           f"conceded {sum(h.theirs for h in halves) / n * scale:.2f}")
-    print(f"least running player: {min(h.run_min for h in halves) * scale:.0f} m per half (target >= 500)")
+    field_min = min(h.run_min for h in halves) * scale
+    goalie_min = min(h.run_goalie for h in halves) * scale
+    print(f"least running field player: {field_min:.0f} m per half (target >= 500; goalie {goalie_min:.0f} m;"
+          " helios-base's reference half: field >= 920, goalies 101 and 134)")
     print(f"worst time outside the pitch: {max(h.outside_max for h in halves)} cycles (target <= 50)")
     print(f"our set plays: {sum(h.setplays for h in halves)}, ended in drop_ball: "
           f"{sum(h.stalled for h in halves)}, slowest {max(h.slowest for h in halves)} cycles")
