@@ -501,6 +501,10 @@ class Agent:
         kickable = p.kickable_area
         dist = math.hypot(ball[0] - v.x, ball[1] - v.y)
         known = v.ball is not None
+        if not known and kind == "kick_off":
+            ball, known = (0.0, 0.0), True  # the kick-off spot is known without seeing the ball
+            dist = math.hypot(v.x, v.y)
+            v = v._replace(ball=ball, ball_vel=(0.0, 0.0))
         if not known:
             # ball lost: turn on the spot (the neck scans as well) unless far from our place
             self.last_action = "search"
@@ -509,7 +513,8 @@ class Agent:
                 return self._go_or_face(v, tx, ty, ball, "search")
             return "(turn 60)"
         if kind == "pause":
-            return self._positioning(v, ball, base, ours, our_ball=not ours)
+            ours_next = bool(ours) if base == "goalie_catch_ball" else not ours
+            return self._positioning(v, ball, base, ours, our_ball=ours_next)
         if kind == "penalty":
             return self._penalty(v, ball, base, ours, dist, mode)
         # the goalie catches in play_on
@@ -586,6 +591,9 @@ class Agent:
         goalie_ball = self._goalie_ball and base == "free_kick"
         taker = sp.is_taker(base, self.unum, self.goalie, dist, v.teammates, ball, self.kick_off_taker,
                             goalie_ball)
+        if not taker and self._mode_age >= sp.BACKUP_AGE and not self.goalie:
+            # the designated taker has not kicked yet: the nearest field player takes over (never a stall)
+            taker = sp.is_taker("free_kick", self.unum, False, dist, v.teammates, ball, 0, False)
         if not taker:
             return self._positioning(v, ball, base, True, our_ball=True)
         if dist <= self._p.kickable_area:

@@ -304,6 +304,8 @@ def test_situation_split_and_formation_names() -> None:
     assert sit.split("play_on", "r") == ("play_on", None)
     assert sit.formation_situation("kick_in", True, True) == "kick_in_our"
     assert sit.formation_situation("offside", True, False) == "setplay_their"  # we offended: their free kick
+    assert sit.formation_situation("goalie_catch_ball", False, False) == "setplay_their"  # their catch
+    assert sit.formation_situation("goalie_catch_ball", True, True, goalie_ball=True) == "goalie_catch_our"
     assert sit.formation_situation("play_on", None, False) == "defense"
     forms = {"normal": 1, "setplay_our": 2}
     assert sit.resolve(forms, "kick_in_our") == 2 and sit.resolve(forms, "goal_kick_their") == 1

@@ -15,6 +15,7 @@ from typing import Any
 WAIT = {"kick_off": 5, "goal_kick": 15, "free_kick": 15, "kick_in": 15, "corner_kick": 15,
         "indirect_free_kick": 15}
 LATEST = 60  # cycles after the restart began: kick whatever the situation
+BACKUP_AGE = 40  # cycles after which the nearest field player takes a restart the designated taker left
 CLEARANCE = 9.15 + 0.85  # m from the ball at their set plays (the server pushes to 9.15)
 TAKER_TIE = 0.5  # m: teammates this much nearer than us take it
 

@@ -67,6 +67,8 @@ def formation_situation(base: str, ours: bool | None, our_ball: bool, goalie_bal
         return "kick_in_our" if ours else "kick_in_their"
     if base in SETPLAY_BASES:
         return "setplay_our" if ours else "setplay_their"
+    if base == "goalie_catch_ball":  # the catching side's free kick follows
+        return "goalie_catch_our" if ours else "setplay_their"
     if base in PAUSE_BASES:  # the free kick that follows goes to the side that did not offend
         return "setplay_their" if ours else "setplay_our"
     return "offense" if our_ball else "defense"
