@@ -137,9 +137,9 @@ def body_command_stats(
 ) -> BodyCommandStats:
     """Count, from kick-off to ``last_cycle`` (exclusive), the cycles in which each player sent no body cmd.
 
-    A cycle is a (TIME, STOPPAGE) key of the text log; the cycles are all keys that occur in the log
-    from the first ``(referee kick_off_*)`` on (every connected player talks every cycle in synch mode,
-    and the set of keys covers every stepped cycle of a running game).
+    A cycle is a (TIME, STOPPAGE) key of the text log in which some player sent a command, from the
+    first ``(referee kick_off_*)`` on (every connected player talks every cycle in synch mode, so these
+    keys cover every stepped cycle; keys with only a referee call are not cycles).
     """
     started = False
     keys: list[tuple[int, int]] = []
@@ -161,9 +161,6 @@ def body_command_stats(
                 continue
             if rest.startswith("(referee time_over"):
                 break
-            if key not in seen_keys:
-                seen_keys.add(key)
-                keys.append(key)
             if not rest.startswith("Recv "):
                 continue
             colon = rest.find(": ", 5)
@@ -172,6 +169,11 @@ def body_command_stats(
             who = rest[5:colon]
             if who.endswith("Coach"):
                 continue
+            # a key counts once some player talks in it: a key holding only a referee call (e.g. the
+            # kick_off_l after a goal pause, logged at a stoppage no step followed) is not a cycle
+            if key not in seen_keys:
+                seen_keys.add(key)
+                keys.append(key)
             team = who.rsplit("_", 1)[0]
             if teams is not None and team not in teams:
                 continue

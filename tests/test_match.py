@@ -74,6 +74,7 @@ def test_body_command_stats_on_a_small_log(tmp_path: Path) -> None:
         '1,0\tRecv A_1: (turn_neck 5)(say "(dash")(done)\n'
         "1,0\tRecv B_1: (dash (l 50 0) (r 50 0))(done)\n"
         "1,0\tRecv A_Coach: (done)\n"
+        "1,7\t(referee kick_off_l)\n"  # a referee call alone in a key: no step, not a cycle
         "2,0\tRecv A_1: (dash 50)(done)\n"
         "2,0\tRecv B_1: (kick 50 0)\n"
         "3,0\tRecv A_1: (dash 50)(done)\n"
