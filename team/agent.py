@@ -51,6 +51,9 @@ STAMINA_FREE = 6000.0  # above this stamina every move may use full power
 CRUISE_POWER = 55.0  # dash power cap of non-urgent moves (about what the stamina recovers per cycle)
 MAX_TOLERANCE = 2.5  # m: arrive radius far from the ball (no dithering around a drifting target)
 KICK_PRED_CYCLES = 10  # cycles our own kick's prediction replaces an unseen ball
+LOW_STAMINA_MARGIN = 50.0  # stamina this near the recovery threshold counts as exhausted
+LOW_POWER = 25.0  # dash power of exhausted players (the policy would allow 0): slow, but no standstill
+LOW_POWER_URGENT = 45.0
 SMALL_TURN = 20.0  # deg: a chase turn smaller than this becomes a dash in that direction
 GOALIE_RUSH = 4.0  # m: the goalie goes for balls in his area he reaches first, or this near and 1 cycle late
 PRESSERS = 2  # their ball in our half: the chaser and the next nearest field player close the ball down
@@ -465,8 +468,13 @@ class Agent:
         urgent = sprint or bd < URGENT_BALL_DIST or (ball[0] < URGENT_X and tag in ("mark", "guard"))
         power = 100.0 if urgent or v.stamina > STAMINA_FREE else CRUISE_POWER
         tol = ARRIVE_TOLERANCE if urgent else min(MAX_TOLERANCE, ARRIVE_TOLERANCE + bd / 25.0)
+        # Below the recovery threshold (late in a half, once the stamina capacity is spent, the stamina never
+        # climbs back) the policy would forbid every dash: move on at a low power instead of freezing.
+        low = v.stamina <= self._p.stamina_threshold + LOW_STAMINA_MARGIN
+        if low:
+            power = min(power, LOW_POWER_URGENT if urgent else LOW_POWER)
         cmd = move_to(v.x, v.y, v.vx, v.vy, v.body, tx, ty, stamina=v.stamina, effort=v.effort, p=self._p,
-                      tolerance=tol, max_power=power)
+                      tolerance=tol, max_power=power, sprint=low)
         self.last_action = tag
         self.last_target = (tx, ty)
         if cmd is None:
@@ -583,6 +591,7 @@ class Agent:
             # keep the stamina above the recovery threshold (sprint only near our goal)
             power, direction = cmd[6:-1].split()
             limit = max_dash_power(v.stamina, self._p, sprint=ball[0] < URGENT_X)
+            limit = max(limit, min(LOW_POWER_URGENT, v.stamina))  # never freeze (see _go_or_face)
             if float(power) > limit:
                 cmd = f"(dash {_fmt(max(limit, 0.0))} {direction})"
         return cmd
