@@ -87,6 +87,7 @@ class View(NamedTuple):
     opponents: tuple[PlayerInfo, ...] = _NO_PLAYERS
     view_width: str = "normal"
     ball_seen_ago: int = 0
+    capacity: float = 1e9  # remaining stamina capacity of the half (v19; 0 = the stamina no longer recovers)
 
 
 BALL_LOST_CONF = 0.2  # below this world-model ball confidence the ball counts as unknown (neck scans)
@@ -114,6 +115,7 @@ def view_of(world: Any) -> View:
         world.play_mode, world.side, world.x, world.y, world.vx, world.vy, world.body, world.neck,
         ball_pos, ball_vel, world.stamina, world.effort, world.body_params,
         _infos(world.teammates), _infos(world.opponents), world.view_width, world.ball_seen_ago,
+        float(getattr(world, "capacity", 1e9)),
     )  # fmt: skip
 
 
@@ -468,9 +470,9 @@ class Agent:
         urgent = sprint or bd < URGENT_BALL_DIST or (ball[0] < URGENT_X and tag in ("mark", "guard"))
         power = 100.0 if urgent or v.stamina > STAMINA_FREE else CRUISE_POWER
         tol = ARRIVE_TOLERANCE if urgent else min(MAX_TOLERANCE, ARRIVE_TOLERANCE + bd / 25.0)
-        # Below the recovery threshold (late in a half, once the stamina capacity is spent, the stamina never
-        # climbs back) the policy would forbid every dash: move on at a low power instead of freezing.
-        low = v.stamina <= self._p.stamina_threshold + LOW_STAMINA_MARGIN
+        # Once the stamina capacity of the half is spent the stamina never climbs back over the recovery
+        # threshold and the policy would forbid every dash: move on at a low power instead of freezing.
+        low = v.capacity <= 1.0 and v.stamina <= self._p.stamina_threshold + LOW_STAMINA_MARGIN
         if low:
             power = min(power, LOW_POWER_URGENT if urgent else LOW_POWER)
         cmd = move_to(v.x, v.y, v.vx, v.vy, v.body, tx, ty, stamina=v.stamina, effort=v.effort, p=self._p,
@@ -591,7 +593,8 @@ class Agent:
             # keep the stamina above the recovery threshold (sprint only near our goal)
             power, direction = cmd[6:-1].split()
             limit = max_dash_power(v.stamina, self._p, sprint=ball[0] < URGENT_X)
-            limit = max(limit, min(LOW_POWER_URGENT, v.stamina))  # never freeze (see _go_or_face)
+            if v.capacity <= 1.0:  # never freeze once the stamina can no longer recover (see _go_or_face)
+                limit = max(limit, min(LOW_POWER_URGENT, v.stamina))
             if float(power) > limit:
                 cmd = f"(dash {_fmt(max(limit, 0.0))} {direction})"
         return cmd

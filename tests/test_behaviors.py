@@ -334,9 +334,10 @@ def test_after_our_kick_an_unseen_ball_is_where_the_kick_sent_it() -> None:
 @pytest.mark.parametrize("ball", [(-30.0, 0.0), (20.0, 0.0)])
 def test_an_exhausted_player_still_moves(ball: tuple[float, float]) -> None:
     """At stamina below the recovery threshold (0.3 * 8000) the stamina policy allows no dash; once the
-    stamina capacity is spent it never recovers, so the agent must still move (slowly), not freeze."""
+    stamina capacity is spent (v19) it never recovers, so the agent must still move (slowly), not freeze."""
     a = agent(7)
-    v = view(x=-40.0, y=20.0, ball=ball, stamina=2300.0, teammates=(mate(9, ball[0] - 1.0, 0.0),))
+    v = view(x=-40.0, y=20.0, ball=ball, stamina=2300.0, capacity=0.0,
+             teammates=(mate(9, ball[0] - 1.0, 0.0),))
     name, args = cmd_of(a.decide_view(v))
     if name == "turn":  # facing first is fine; the next cycle must move
         name, args = cmd_of(a.decide_view(v._replace(body=v.body + args[0])))
