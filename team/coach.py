@@ -18,7 +18,6 @@ import argparse
 import logging
 import re
 import selectors
-import signal
 import socket
 import sys
 import time
@@ -31,6 +30,7 @@ from team import messages as m
 from team.hetero import assign_types, plan_changes, role_criterion, speed_score, stamina_score
 from team.params import ParamError, ParamSet, from_messages
 from team.parse import ProtocolError, parse
+from team.process import setup_logging, stop_on_signals
 
 log = logging.getLogger(__name__)
 
@@ -473,27 +473,6 @@ def build_parser() -> argparse.ArgumentParser:
     return p
 
 
-def _setup_logging(level: str, log_dir: str | None, team: str) -> None:
-    lvl = getattr(logging, str(level).upper(), None)
-    if not isinstance(lvl, int):
-        raise CoachError(f"--log-level: unknown level {level!r}")
-    root = logging.getLogger()
-    for h in list(root.handlers):
-        root.removeHandler(h)
-    if log_dir:
-        Path(log_dir).mkdir(parents=True, exist_ok=True)
-        handler: logging.Handler = logging.FileHandler(Path(log_dir) / f"{team}-coach.log", mode="w")
-    else:
-        handler = logging.StreamHandler(sys.stderr)
-    handler.setFormatter(logging.Formatter(f"%(asctime)s {team}-coach %(levelname)s %(name)s: %(message)s"))
-    root.addHandler(handler)
-    root.setLevel(lvl)
-
-
-def _interrupt(signum: int, frame: object) -> None:
-    raise KeyboardInterrupt
-
-
 def _stdin_line() -> str:
     """Next line from the launcher; '' once it has gone away."""
     sel = selectors.DefaultSelector()
@@ -513,8 +492,8 @@ def main(argv: list[str] | None = None) -> int:
     try:
         cfg = load_config(args.config or _default_config(), formation_dir=args.formation_dir)
         team = args.team or cfg.team
-        _setup_logging(args.log_level, args.log_dir, team)
-        signal.signal(signal.SIGTERM, _interrupt)
+        setup_logging(args.log_level, args.log_dir, f"{team}-coach")
+        stop_on_signals()
         return run_coach(args, _stdin_line if args.connect_on_stdin else None)
     except (CoachError, ConfigError, ValueError, OSError) as exc:
         text = str(exc) if not isinstance(exc, OSError) else (exc.strerror or str(exc))

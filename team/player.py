@@ -13,13 +13,13 @@ import contextlib
 import gc
 import logging
 import math
-import signal
 import sys
 import time
 from pathlib import Path
 from typing import Any
 
 from team.config import ConfigError, load_config
+from team.process import setup_logging, stop_on_signals
 
 log = logging.getLogger("team.player")
 timing_log = logging.getLogger("team.player.timing")  # INFO even when the root level is WARNING
@@ -332,27 +332,6 @@ def build_parser() -> argparse.ArgumentParser:
     return p
 
 
-def _setup_logging(level: str, log_dir: str | None, team: str, unum: int | str) -> None:
-    lvl = getattr(logging, str(level).upper(), None)
-    if not isinstance(lvl, int):
-        raise PlayerExit(f"--log-level: unknown level {level!r}")
-    root = logging.getLogger()
-    for h in list(root.handlers):
-        root.removeHandler(h)
-    if log_dir:
-        Path(log_dir).mkdir(parents=True, exist_ok=True)
-        handler: logging.Handler = logging.FileHandler(Path(log_dir) / f"{team}-{unum}.log", mode="w")
-    else:
-        handler = logging.StreamHandler(sys.stderr)
-    handler.setFormatter(logging.Formatter(f"%(asctime)s {team}-{unum} %(levelname)s %(name)s: %(message)s"))
-    root.addHandler(handler)
-    root.setLevel(lvl)
-
-
-def _interrupt(signum: int, frame: object) -> None:
-    raise KeyboardInterrupt
-
-
 def run_player(args: argparse.Namespace) -> int:
     """Set up, connect, play; returns the exit status (0 = server gone after a game, 2 = failure)."""
     from team.__main__ import DEFAULT_CONFIG
@@ -364,7 +343,10 @@ def run_player(args: argparse.Namespace) -> int:
     version = args.version or cfg.version
     synch = cfg.synch if args.synch is None else args.synch
     hint = args.unum_hint if args.unum_hint is not None else ("g" if args.goalie else "x")
-    _setup_logging(args.log_level, args.log_dir, team, hint)
+    try:
+        setup_logging(args.log_level, args.log_dir, f"{team}-{hint}")
+    except ValueError as exc:
+        raise PlayerExit(str(exc)) from None
 
     # heavy imports and formation loading happen before connecting (the launcher starts all in parallel)
     from team.agent import Agent, load_formations
@@ -438,8 +420,7 @@ def run_player(args: argparse.Namespace) -> int:
 def main(argv: list[str] | None = None) -> int:
     """Entry point: one line on stderr and status 2 for every expected failure, never a traceback."""
     args = build_parser().parse_args(argv)
-    signal.signal(signal.SIGTERM, _interrupt)
-    signal.signal(signal.SIGINT, _interrupt)  # also when started in the background with SIGINT ignored
+    stop_on_signals()  # also when started in the background with SIGINT ignored
     try:
         return run_player(args)
     except (ConfigError, PlayerExit) as exc:
