@@ -142,18 +142,23 @@ def parse_config(data: Any, source: Path | None = None, formation_dir: Path | No
     )
 
 
-def load_config(path: str | Path, formation_dir: str | Path | None = None) -> TeamConfig:
-    """Read and validate a team config file (YAML); raises ConfigError with a one-line message."""
-    path = Path(path)
+def read_yaml(path: Path, what: str, error: type[Exception] = ValueError) -> Any:
+    """The YAML document in ``path``; an unreadable file or bad YAML raises ``error`` (one line)."""
     try:
         text = path.read_text(encoding="utf-8")
     except OSError as exc:
-        raise ConfigError(f"{path}: cannot read config: {exc.strerror or exc}") from None
+        raise error(f"{path}: cannot read {what}: {exc.strerror or exc}") from None
     try:
-        data = yaml.safe_load(text)
+        return yaml.safe_load(text)
     except yaml.YAMLError as exc:
         mark = getattr(exc, "problem_mark", None)
         line = f":{mark.line + 1}" if mark is not None else ""
         problem = getattr(exc, "problem", None) or str(exc).splitlines()[0]
-        raise ConfigError(f"{path}{line}: invalid YAML: {problem}") from None
+        raise error(f"{path}{line}: invalid YAML: {problem}") from None
+
+
+def load_config(path: str | Path, formation_dir: str | Path | None = None) -> TeamConfig:
+    """Read and validate a team config file (YAML); raises ConfigError with a one-line message."""
+    path = Path(path)
+    data = read_yaml(path, "config", ConfigError)
     return parse_config(data, source=path, formation_dir=Path(formation_dir) if formation_dir else None)

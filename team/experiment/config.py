@@ -13,11 +13,9 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-import yaml
-
 from formations import io as fio
 from formations.model import Formation, FormationError
-from team.config import TEAM_NAME_RE
+from team.config import TEAM_NAME_RE, read_yaml
 from team.experiment.positioning import METHODS, method_formation
 
 KEEP_LOGS = ("all", "games", "failed")
@@ -330,15 +328,5 @@ def parse_experiment(data: Any, source: Path | None = None) -> Experiment:
 def load_experiment(path: str | Path) -> Experiment:
     """Read and validate an experiment file; raises ExperimentError with a one-line message."""
     path = Path(path)
-    try:
-        text = path.read_text(encoding="utf-8")
-    except OSError as exc:
-        raise ExperimentError(f"{path}: cannot read experiment file: {exc.strerror or exc}") from None
-    try:
-        data = yaml.safe_load(text)
-    except yaml.YAMLError as exc:
-        mark = getattr(exc, "problem_mark", None)
-        line = f":{mark.line + 1}" if mark is not None else ""
-        problem = getattr(exc, "problem", None) or str(exc).splitlines()[0]
-        raise ExperimentError(f"{path}{line}: invalid YAML: {problem}") from None
+    data = read_yaml(path, "experiment file", ExperimentError)
     return parse_experiment(data, source=path)
