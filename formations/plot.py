@@ -26,7 +26,7 @@ DPI = 100
 #: Default picture size in pixels (width, height) of one pitch panel.
 PANEL_SIZE = (1000, 700)
 
-# Pitch geometry (metres; rcssserver defaults, see docs/readme/protocol.md).
+# Pitch geometry (metres; rcssserver defaults, see docs/protocol.md).
 PENALTY_DEPTH = 16.5
 PENALTY_HALF_WIDTH = 20.16
 GOAL_AREA_DEPTH = 5.5

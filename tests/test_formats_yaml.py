@@ -150,8 +150,8 @@ def test_sbsp_section_round_trips() -> None:
 
 
 def test_doc_example_loads() -> None:
-    """The YAML example in docs/readme/formations-formats.md is a valid file."""
-    doc = (ROOT / "docs" / "readme" / "formations-formats.md").read_text()
+    """The YAML example in docs/formations-formats.md is a valid file."""
+    doc = (ROOT / "docs" / "formations-formats.md").read_text()
     block = doc.split("```yaml\n", 1)[1].split("```", 1)[0]
     f = io.loads(block, source="doc-example.yaml")
     assert f.method == "delaunay" and f.n_samples >= 2

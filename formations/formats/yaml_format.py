@@ -1,6 +1,6 @@
 """Our own hand-editable YAML formation format (``format: delaunay-fc-formation``, ``version: 1``).
 
-See docs/readme/formations-formats.md for the specification. Floats are written with Python's
+See docs/formations-formats.md for the specification. Floats are written with Python's
 shortest round-trip repr, so save -> load reproduces every number exactly.
 """
 

@@ -1,5 +1,5 @@
 """Match statistics from a game log (and optionally its text log): goals, passes, intercepts, shots,
-possession, play-mode time, distance run and stamina. The definitions are in docs/readme/logs.md.
+possession, play-mode time, distance run and stamina. The definitions are in docs/logs.md.
 
 Everything comes from the rcg's state flags and positions in one streaming pass; the rcl only adds
 referee-call and command counts.
