@@ -580,7 +580,8 @@ class Agent:
                  action.reason)
         return cmd
 
-    def _chase_cmd(self, v: View, ball: tuple[float, float], vel: tuple[float, float]) -> str | None:
+    def _chase_cmd(self, v: View, ball: tuple[float, float], vel: tuple[float, float],
+                   must: bool = False) -> str | None:
         """The skills' chase command, with small turns replaced by an omni-directional dash (v19 dashes
         off-axis at a small loss; a turn costs a whole cycle of running)."""
         cmd = nb.chase(ball, vel, (v.x, v.y, v.vx, v.vy, v.body), self._p, v.effort)
@@ -593,8 +594,10 @@ class Agent:
             # keep the stamina above the recovery threshold (sprint only near our goal)
             power, direction = cmd[6:-1].split()
             limit = max_dash_power(v.stamina, self._p, sprint=ball[0] < URGENT_X)
-            if v.capacity <= 1.0:  # never freeze once the stamina can no longer recover (see _go_or_face)
+            if must or v.capacity <= 1.0:  # never freeze: a restart taker must get there (see _go_or_face)
                 limit = max(limit, min(LOW_POWER_URGENT, v.stamina))
+            else:  # the chaser crawls rather than stands
+                limit = max(limit, min(LOW_POWER, v.stamina))
             if float(power) > limit:
                 cmd = f"(dash {_fmt(max(limit, 0.0))} {direction})"
         return cmd
@@ -613,7 +616,7 @@ class Agent:
                 self.last_action = "wait"
                 return self._turn_to(v, 52.5, 0.0)[0] if not goalie_ball else "(turn 0)"
             return self._with_ball(v, ball, mode, single=True)
-        cmd = self._chase_cmd(v, ball, (0.0, 0.0))
+        cmd = self._chase_cmd(v, ball, (0.0, 0.0), must=True)
         self.last_action = "to_ball"
         if cmd is not None:
             return cmd

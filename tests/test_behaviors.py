@@ -342,3 +342,13 @@ def test_an_exhausted_player_still_moves(ball: tuple[float, float]) -> None:
     if name == "turn":  # facing first is fine; the next cycle must move
         name, args = cmd_of(a.decide_view(v._replace(body=v.body + args[0])))
     assert name == "dash" and 0.0 < args[0] <= 45.0
+
+
+def test_an_exhausted_restart_taker_still_goes_to_the_ball() -> None:
+    """Stamina under the recovery threshold with capacity left (the policy allows no dash): our kick-off
+    taker must still reach the ball, or the kick-off ends in drop_ball."""
+    a = agent(9)  # HOME[8] = (-3, 0) is the nearest kick-off spot to the centre
+    assert a.kick_off_taker == 9
+    name, args = cmd_of(a.decide_view(view(play_mode="kick_off_l", x=-8.0, y=0.0, ball=(0.0, 0.0),
+                                           stamina=2300.0)))
+    assert name == "dash" and args[0] > 0.0
