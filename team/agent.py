@@ -596,8 +596,6 @@ class Agent:
             limit = max_dash_power(v.stamina, self._p, sprint=ball[0] < URGENT_X)
             if must or v.capacity <= 1.0:  # never freeze: a restart taker must get there (see _go_or_face)
                 limit = max(limit, min(LOW_POWER_URGENT, v.stamina))
-            else:  # the chaser crawls rather than stands
-                limit = max(limit, min(LOW_POWER, v.stamina))
             if float(power) > limit:
                 cmd = f"(dash {_fmt(max(limit, 0.0))} {direction})"
         return cmd
@@ -607,8 +605,10 @@ class Agent:
         taker = sp.is_taker(base, self.unum, self.goalie, dist, v.teammates, ball, self.kick_off_taker,
                             goalie_ball)
         if not taker and self._mode_age >= sp.BACKUP_AGE and not self.goalie:
-            # the designated taker has not kicked yet: the nearest field player takes over (never a stall)
-            taker = sp.is_taker("free_kick", self.unum, False, dist, v.teammates, ball, 0, False)
+            # the designated taker has not kicked yet (exhausted, lost): the nearest field player apart from
+            # him takes over, so that no restart runs into drop_ball
+            taker = sp.is_backup_taker(self.unum, dist, v.teammates, ball,
+                                       self.kick_off_taker if base == "kick_off" else 0)
         if not taker:
             return self._positioning(v, ball, base, True, our_ball=True)
         if dist <= self._p.kickable_area:

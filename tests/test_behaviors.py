@@ -352,3 +352,20 @@ def test_an_exhausted_restart_taker_still_goes_to_the_ball() -> None:
     name, args = cmd_of(a.decide_view(view(play_mode="kick_off_l", x=-8.0, y=0.0, ball=(0.0, 0.0),
                                            stamina=2300.0)))
     assert name == "dash" and args[0] > 0.0
+
+
+def test_a_backup_takes_the_kick_off_when_the_designated_taker_does_not() -> None:
+    """The designated kick-off taker (9) stands still (e.g. no stamina left): after a while the nearest other
+    field player goes to the ball and kicks before the 100-cycle limit."""
+    a = agent(11)  # HOME[10] = (-5, 25)
+    mates = (mate(9, -3.0, 0.0), mate(10, -5.0, -29.0), mate(6, -28.0, 0.0))
+    x, y, vx, vy, body = -5.0, 25.0, 0.0, 0.0, -90.0
+    kicked = None
+    for cycle in range(100):
+        cmds = a.decide_view(view(play_mode="kick_off_l", x=x, y=y, vx=vx, vy=vy, body=body, ball=(0.0, 0.0),
+                                  teammates=mates))
+        if cmd_of(cmds)[0] == "kick":
+            kicked = cycle
+            break
+        x, y, vx, vy, body = step(x, y, vx, vy, body, cmds[0])
+    assert kicked is not None and kicked < 95

@@ -45,17 +45,19 @@ def catch_dir(x: float, y: float, body: float, ball: tuple[float, float]) -> flo
 
 
 def guard_point(ball: tuple[float, float]) -> tuple[float, float]:
-    """Where the goalie waits: on the segment from the goal centre (shifted a little to the near post) to the
-    ball, further out the further away the ball is (30 % of its distance, 1.5 .. 6 m): close to a shooter he
-    narrows the angle, against a far ball he covers the space behind the defence. Kept within 1 m of the
-    posts' y range and in front of the goal line."""
+    """Where the goalie waits: on the segment goal centre -> ball, 2 .. 5 m out, shifted to the near post
+    when the ball is wide; kept inside the goal area's depth and between the posts (+1 m)."""
     bx, by = ball
-    aim_y = math.copysign(min(POST_Y * 0.3, abs(by) * 0.1), by)
-    ux, uy = bx - GOAL_X, by - aim_y
-    dist = math.hypot(ux, uy)
-    depth = min(6.0, max(1.5, 0.3 * dist))
+    dx, dy = bx - GOAL_X, by
+    dist = math.hypot(dx, dy)
+    depth = min(5.0, max(2.0, 0.1 * dist + 1.0))
     if dist < 1e-6:
         return (GOAL_X + depth, 0.0)
-    px, py = GOAL_X + ux / dist * depth, aim_y + uy / dist * depth
+    # aim point between the goal centre and the near post, more to the post the wider the angle
+    aim_y = math.copysign(min(POST_Y * 0.5, abs(by) * 0.15), by)
+    ax, ay = GOAL_X, aim_y
+    ux, uy = bx - ax, by - ay
+    n = math.hypot(ux, uy) or 1.0
+    px, py = ax + ux / n * depth, ay + uy / n * depth
     px = max(px, GOAL_X + 1.0)
-    return (px, max(-POST_Y - 1.0, min(POST_Y + 1.0, py)))
+    return (min(px, GOAL_X + 8.0), max(-POST_Y - 1.0, min(POST_Y + 1.0, py)))

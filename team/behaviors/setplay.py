@@ -43,6 +43,20 @@ def is_taker(base: str, unum: int, goalie: bool, my_dist: float, mates: Sequence
     return True
 
 
+def is_backup_taker(unum: int, my_dist: float, mates: Sequence[Any], ball: tuple[float, float],
+                    designated: int = 0) -> bool:
+    """Do we back up a designated taker who has not kicked? The nearest field player once the designated one
+    (``designated`` unum, or else the teammate nearest the ball) is left out."""
+    field = [t for t in mates if not t.goalie and t.conf >= 0.3]
+    if designated:
+        field = [t for t in field if t.unum != designated]
+    elif field:
+        nearest = min(field, key=lambda t: math.hypot(t.x - ball[0], t.y - ball[1]))
+        if math.hypot(nearest.x - ball[0], nearest.y - ball[1]) < my_dist:
+            field = [t for t in field if t is not nearest]
+    return is_taker("free_kick", unum, False, my_dist, field, ball, 0, False)
+
+
 def keep_clear(tx: float, ty: float, ball: tuple[float, float], base: str) -> tuple[float, float]:
     """Target moved out of the 9.15 m circle around the ball (out of their area at their goal kick)."""
     bx, by = ball
