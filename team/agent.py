@@ -54,6 +54,8 @@ KICK_PRED_CYCLES = 10  # cycles our own kick's prediction replaces an unseen bal
 LOW_STAMINA_MARGIN = 50.0  # stamina this near the recovery threshold counts as exhausted
 LOW_POWER = 25.0  # dash power of exhausted players (the policy would allow 0): slow, but no standstill
 LOW_POWER_URGENT = 45.0
+PACE_FREE = 40.0  # capacity per remaining cycle above which nothing is paced (130600 / 3000 = 43.5)
+PACE_MIN = 30.0  # paced power never below this
 SMALL_TURN = 20.0  # deg: a chase turn smaller than this becomes a dash in that direction
 GOALIE_RUSH = 4.0  # m: the goalie goes for balls in his area he reaches first, or this near and 1 cycle late
 PRESSERS = 2  # their ball in our half: the chaser and the next nearest field player close the ball down
@@ -88,6 +90,7 @@ class View(NamedTuple):
     view_width: str = "normal"
     ball_seen_ago: int = 0
     capacity: float = 1e9  # remaining stamina capacity of the half (v19; 0 = the stamina no longer recovers)
+    half_left: int = 3000  # cycles left in the current half (for pacing the capacity)
 
 
 BALL_LOST_CONF = 0.2  # below this world-model ball confidence the ball counts as unknown (neck scans)
@@ -115,8 +118,15 @@ def view_of(world: Any) -> View:
         world.play_mode, world.side, world.x, world.y, world.vx, world.vy, world.body, world.neck,
         ball_pos, ball_vel, world.stamina, world.effort, world.body_params,
         _infos(world.teammates), _infos(world.opponents), world.view_width, world.ball_seen_ago,
-        float(getattr(world, "capacity", 1e9)),
+        float(getattr(world, "capacity", 1e9)), _half_left(world),
     )  # fmt: skip
+
+
+def _half_left(world: Any) -> int:
+    """Cycles left in the current normal half (at least 1)."""
+    game = getattr(world, "game", None)
+    hc = int(getattr(game, "half_cycles", 3000) or 3000)
+    return max(1, hc - int(world.time) % hc)
 
 
 def _fmt(v: float) -> str:
@@ -469,6 +479,7 @@ class Agent:
         bd = math.hypot(ball[0] - v.x, ball[1] - v.y)
         urgent = sprint or bd < URGENT_BALL_DIST or (ball[0] < URGENT_X and tag in ("mark", "guard"))
         power = 100.0 if urgent or v.stamina > STAMINA_FREE else CRUISE_POWER
+        power = min(power, self._pace_cap(v, urgent))
         tol = ARRIVE_TOLERANCE if urgent else min(MAX_TOLERANCE, ARRIVE_TOLERANCE + bd / 25.0)
         # Once the stamina capacity of the half is spent the stamina never climbs back over the recovery
         # threshold and the policy would forbid every dash: move on at a low power instead of freezing.
@@ -580,6 +591,14 @@ class Agent:
                  action.reason)
         return cmd
 
+    def _pace_cap(self, v: View, urgent: bool) -> float:
+        """Dash power cap that makes the remaining stamina capacity last the half: the capacity per remaining
+        cycle is about what we may spend per cycle on average (urgent moves get twice that)."""
+        budget = v.capacity / max(v.half_left, 1)
+        if budget >= PACE_FREE:
+            return 100.0
+        return clamp(budget * (2.0 if urgent else 1.0), PACE_MIN, 100.0)
+
     def _chase_cmd(self, v: View, ball: tuple[float, float], vel: tuple[float, float],
                    must: bool = False) -> str | None:
         """The skills' chase command, with small turns replaced by an omni-directional dash (v19 dashes
@@ -594,6 +613,7 @@ class Agent:
             # keep the stamina above the recovery threshold (sprint only near our goal)
             power, direction = cmd[6:-1].split()
             limit = max_dash_power(v.stamina, self._p, sprint=ball[0] < URGENT_X)
+            limit = min(limit, self._pace_cap(v, True))
             if must or v.capacity <= 1.0:  # never freeze: a restart taker must get there (see _go_or_face)
                 limit = max(limit, min(LOW_POWER_URGENT, v.stamina))
             if float(power) > limit:
