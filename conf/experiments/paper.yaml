@@ -1,6 +1,6 @@
 # The paper's full matrix (Akiyama & Noda 2007, Tables 1 and 2): 3 methods x 3 sample sets, 50 halves
 # each, against a fixed opponent. `python -m team.experiment plan conf/experiments/paper.yaml` lists it;
-# docs/readme/experiment.md has the field reference and the time estimate (hours on 2 cores).
+# docs/experiment.md has the field reference and the time estimate (hours on 2 cores).
 name: paper
 halves: 50              # halves (one match of one half each) per configuration
 cycles: 3000            # cycles per half (a real half)

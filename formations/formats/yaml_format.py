@@ -246,7 +246,7 @@ def _scalar(v: Any) -> str:
 def write_yaml(formation: Formation) -> str:
     """Our YAML: one flow mapping per role, one line per player position, exact floats."""
     out = [
-        "# Delaunay FC formation (docs/readme/formations-formats.md). Coordinates in metres, our",
+        "# Delaunay FC formation (docs/formations-formats.md). Coordinates in metres, our",
         "# frame: we attack towards +x, y grows downwards (left of the attack direction is y < 0).",
         f"format: {FORMAT_NAME}",
         f"version: {FORMAT_VERSION}",
