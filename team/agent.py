@@ -194,47 +194,26 @@ def kick_off_spot(x: float, y: float, kicking: bool) -> tuple[float, float]:
     return (x, y)
 
 
-EAGER_SITUATIONS = ("before_kick_off", "normal", "offense", "defense")
-
-
-class LazyFormation:
-    """A formation file loaded (and its positioner built) on first use: the set-play files would otherwise
-    add ~1 s of start-up CPU per player, which delays the connection of 11 players on a loaded machine."""
-
-    def __init__(self, path: Any) -> None:
-        self.path = path
-        self._f: Any = None
-
-    def positions(self, ball: tuple[float, float]) -> Any:
-        """The formation's 11 targets for ``ball`` (loads the file the first time)."""
-        if self._f is None:
-            import formations
-
-            self._f = formations.load(str(self.path))
-        return self._f.positions(ball)
-
-
 def load_formations(cfg: Any) -> dict[str, Any]:
-    """Formation per situation from a TeamConfig (each file loaded once; None: not configured; the set-play
-    situations lazily, see LazyFormation)."""
+    """Formation per situation from a TeamConfig (each file loaded once; None: not configured).
+
+    Every file is loaded and its positioner built here, before the player connects: loading a set-play
+    file at its first use cost ~0.1 s in the middle of a game, and with all 22 players meeting the same
+    free kick at once a real-time match lost 15 cycles (1.2 % of player-cycles without a body command)."""
     import formations
     from team.config import SITUATIONS
 
     loaded: dict[Any, Any] = {}
     out: dict[str, Any] = {}
     for situation in SITUATIONS:
-        eager = situation in EAGER_SITUATIONS
         path = cfg.formation_path(situation) if situation in ("normal", "before_kick_off") \
             else cfg.formations.get(situation)  # fmt: skip
         if path is None:
             out[situation] = None
             continue
         if path not in loaded:
-            if eager:
-                loaded[path] = formations.load(str(path))
-                loaded[path].positions((0.0, 0.0))  # build the positioner now (up to ~0.5 s)
-            else:
-                loaded[path] = LazyFormation(path)
+            loaded[path] = formations.load(str(path))
+            loaded[path].positions((0.0, 0.0))  # build the positioner now (up to ~0.5 s)
         out[situation] = loaded[path]
     return out
 
@@ -271,8 +250,7 @@ class Agent:
         self.normal = formations["normal"]
         self.formations = {k: v for k, v in formations.items() if v is not None}
         for formation in {id(f): f for f in self.formations.values()}.values():
-            if not isinstance(formation, LazyFormation):
-                formation.positions((0.0, 0.0))  # builds the positioner now, not in the first timed cycle
+            formation.positions((0.0, 0.0))  # builds the positioner now, not in the first timed cycle
         kick_off = self.formations.get("before_kick_off", self.normal)
         spots = kick_off.positions((0.0, 0.0))
         kx, ky = spots[self.row]
