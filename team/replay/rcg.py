@@ -373,6 +373,15 @@ class _Base:
         if self.game.warnings <= 5:
             log.warning("%s:%d: %s (skipped)", self.game.path, line, reason)
 
+    def broken_gzip(self, exc: Exception) -> None:
+        """A truncated or corrupt gzip stream: LogError when strict, else a counted warning; stop reading."""
+        game = self.game
+        reason = "truncated gzip file" if isinstance(exc, EOFError) else f"corrupt gzip data ({exc})"
+        if game.strict:
+            raise LogError(game.path, None, reason) from None
+        game.warnings += 1
+        log.warning("%s: %s; stopped reading", game.path, reason)
+
     def count_stime(self, time: int) -> int:
         if time == self.last_time:
             self.stime += 1
@@ -408,13 +417,8 @@ class _TextParser(_Base):
                         continue  # ULGn, checked by read_rcg
                     self.other(line, lineno, header_only)
         except (EOFError, zlib.error, gzip.BadGzipFile) as exc:
-            reason = "truncated gzip file" if isinstance(exc, EOFError) else f"corrupt gzip data ({exc})"
-            if header_only:
-                return
-            if game.strict:
-                raise LogError(game.path, None, reason) from None
-            game.warnings += 1
-            log.warning("%s: %s; stopped reading", game.path, reason)
+            if not header_only:
+                self.broken_gzip(exc)
         except OSError as exc:
             raise LogError(game.path, None, f"cannot read: {exc}") from None
 
@@ -576,13 +580,8 @@ class _JsonParser(_Base):
                     else:
                         self.other(kind, body, line_of_obj)
             except (EOFError, zlib.error, gzip.BadGzipFile) as exc:
-                reason = "truncated gzip file" if isinstance(exc, EOFError) else f"corrupt gzip data ({exc})"
-                if header_only:
-                    return
-                if game.strict:
-                    raise LogError(game.path, None, reason) from None
-                game.warnings += 1
-                log.warning("%s: %s; stopped reading", game.path, reason)
+                if not header_only:
+                    self.broken_gzip(exc)
 
     def other(self, kind: str, body: Any, lineno: int) -> None:
         game = self.game
