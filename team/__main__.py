@@ -128,8 +128,9 @@ def _read_lines(sel: selectors.DefaultSelector, timeout: float, forward: bool = 
                     print(text, file=sys.stderr, flush=True)
 
 
-def _wait_line(child: _Child, prefix: str, sel: selectors.DefaultSelector, timeout: float) -> str:
-    """Wait for the child's next stdout line starting with ``prefix``; LaunchError if it exits first."""
+def _next_line(child: _Child, prefix: str, sel: selectors.DefaultSelector, timeout: float) -> str:
+    """The child's next stdout line starting with ``prefix``; ValueError (its one-line reason) if it exits
+    or stays silent for ``timeout`` seconds first."""
     deadline = time.monotonic() + timeout
     while True:
         for i, line in enumerate(child.lines):
@@ -140,13 +141,20 @@ def _wait_line(child: _Child, prefix: str, sel: selectors.DefaultSelector, timeo
             _read_lines(sel, 0.05)  # flush what it printed before dying
             if any(ln.startswith(prefix) for ln in child.lines):
                 continue
-            reason = re.sub(r"^player( \S+)?: ", "", child.stderr_tail())
-            reason = reason or f"exit status {child.proc.returncode}"
-            raise LaunchError(f"player {child.unum_hint}: {reason}")
+            reason = re.sub(r"^(player|coach)( \S+)?: ", "", child.stderr_tail())
+            raise ValueError(reason or f"exit status {child.proc.returncode}")
         left = deadline - time.monotonic()
         if left <= 0:
-            raise LaunchError(f"player {child.unum_hint}: no '{prefix}' within {timeout:.0f} s")
+            raise ValueError(f"no '{prefix}' within {timeout:.0f} s")
         _read_lines(sel, min(left, 0.1))
+
+
+def _wait_line(child: _Child, prefix: str, sel: selectors.DefaultSelector, timeout: float) -> str:
+    """A player's next line starting with ``prefix``; LaunchError naming the player otherwise."""
+    try:
+        return _next_line(child, prefix, sel, timeout)
+    except ValueError as exc:
+        raise LaunchError(f"player {child.unum_hint}: {exc}") from None
 
 
 class _CoachFailed(Exception):
@@ -155,22 +163,10 @@ class _CoachFailed(Exception):
 
 def _coach_wait(coach: _Child, prefix: str, sel: selectors.DefaultSelector, timeout: float) -> str:
     """The coach's next stdout line starting with ``prefix``; _CoachFailed if it exits or stalls first."""
-    deadline = time.monotonic() + timeout
-    while True:
-        for i, line in enumerate(coach.lines):
-            if line.startswith(prefix):
-                del coach.lines[: i + 1]
-                return line
-        if coach.proc.poll() is not None:
-            _read_lines(sel, 0.05)
-            if any(ln.startswith(prefix) for ln in coach.lines):
-                continue
-            reason = re.sub(r"^coach: ", "", coach.stderr_tail()) or f"exit status {coach.proc.returncode}"
-            raise _CoachFailed(reason)
-        left = deadline - time.monotonic()
-        if left <= 0:
-            raise _CoachFailed(f"no '{prefix}' within {timeout:.0f} s")
-        _read_lines(sel, min(left, 0.1))
+    try:
+        return _next_line(coach, prefix, sel, timeout)
+    except ValueError as exc:
+        raise _CoachFailed(str(exc)) from None
 
 
 def _coach_say(coach: _Child, line: str) -> None:
