@@ -313,6 +313,28 @@ def test_unnamed_sightings_match_named_tracks_and_stale_ones_are_forgotten():
     assert wm.players.all() == []
 
 
+def test_player_inside_visible_distance_behind_us_is_tracked_and_counts_as_opponent():
+    """A (P) (within 3 m, outside the cone) becomes a track of unknown side at its seen spot, and the agent's
+    view lists it among the opponents while it is near us (a teammate's track there would absorb it)."""
+    from team.agent import view_of
+
+    wm = _origin_world()
+    wm.update_sense_body(_sb(1))
+    wm.me.x = wm.me.y = 0.0
+    wm.update_see(m.See(1, [], [], [], None, [], [m.SeenUnknown("P", 1.5, 180.0)]))
+    (t,) = wm.players.all()
+    assert t.side is None and t.x == pytest.approx(-1.5, abs=0.1) and abs(t.y) < 0.1
+    assert wm.opponents == []
+    v = view_of(wm)
+    assert [(round(o.x, 1), round(o.y, 1)) for o in v.opponents] == [(round(t.x, 1), round(t.y, 1))]
+    # the same player named next cycle: one track, now an opponent
+    wm.update_sense_body(_sb(2))
+    wm.me.x = wm.me.y = 0.0
+    wm.update_see(_player_see(2, [("Them", 7, -1.4, 0.0)]))
+    (t2,) = wm.players.all()
+    assert (t2.side, t2.unum) == ("their", 7)
+
+
 def test_named_sighting_adopts_anonymous_track():
     wm = _origin_world()
     wm.update_sense_body(_sb(1))

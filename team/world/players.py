@@ -62,8 +62,8 @@ class PlayersModel:
         """Every track (named first)."""
         return [*self.named.values(), *self.anon]
 
-    def side_tracks(self, side: str) -> list[PlayerTrack]:
-        """Tracks of one side ("our" or "their"), named and anonymous."""
+    def side_tracks(self, side: str | None) -> list[PlayerTrack]:
+        """Tracks of one side ("our" or "their"; None: side not known), named and anonymous."""
         return [t for t in self.all() if t.side == side]
 
     # ---- updates --------------------------------------------------------------------------

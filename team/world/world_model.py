@@ -249,8 +249,12 @@ class WorldModel:
                 margin = 5.0 + math.degrees(math.atan2(spread, max(self.ball_dist, 1.0)))
                 if abs(rel) < me.view_angle / 2.0 - margin:
                     b.conf = min(b.conf, 0.1)
-        if see.players:
-            self.players.observe(c, me.x, me.y, head, me.vx, me.vy, svar, see.players)
+        # (P): a player within visible_distance outside the view cone, side and number not shown. He is
+        # usually the one about to tackle us from behind, so he is tracked like an unnamed (p).
+        near_players = [m.SeenPlayer(None, None, False, u.dist, u.dir) for u in see.unknown if u.kind == "P"]
+        players = see.players + near_players if near_players else see.players
+        if players:
+            self.players.observe(c, me.x, me.y, head, me.vx, me.vy, svar, players)
 
     def update_hear(self, h: m.Hear) -> None:
         """Referee events change the game state (and place the ball at kick-off); others are kept in heard."""
