@@ -27,7 +27,7 @@ from team.behaviors import without_ball as nb
 from team.body import DEFAULT_BODY, BodyParams, max_dash_power
 from team.geometry import DEG, RAD, clamp, normalize_angle
 from team.skills.move_to import move_to
-from team.tactics.snapshot import PlayerInfo
+from team.tactics.snapshot import Action, PlayerInfo
 
 log = logging.getLogger(__name__)
 
@@ -63,6 +63,10 @@ MAX_TOLERANCE = 2.5  # m: arrive radius far from the ball (no dithering around a
 TOLERANCE_DIST = 12.0  # m of ball distance per extra metre of arrive radius (formation moves)
 URGENT_GAP = 2.5  # m: near the ball, a formation move farther than this is a run (full power)
 KICK_PRED_CYCLES = 10  # cycles our own kick's prediction replaces an unseen ball
+HOLD_MAX = 3  # after this many holds in a row the ball must be played (holding on gives pressers time)
+DRIBBLE_FOLLOW = 2  # cycles after a dribble kick spent running after the ball, not kicking it
+FOLLOW_AHEAD = 2  # ... towards where it will be this many cycles later
+INTENT_OPP_RADIUS = 2.0  # m: an opponent this near the ball cancels a multi-kick intention (decide anew)
 LOW_STAMINA_MARGIN = 50.0  # stamina this near the recovery threshold counts as exhausted
 LOW_POWER = 25.0  # dash power of exhausted players (the policy would allow 0): slow, but no standstill
 LOW_POWER_URGENT = 45.0
@@ -110,6 +114,7 @@ class View(NamedTuple):
     mate_types: Mapping[int, int] | None = None  # teammates' type ids by unum (change_player_type)
 
 
+UNKNOWN_NEAR = 4.0  # m: unnamed players this near count as opponents (see _opponents_of)
 BALL_LOST_CONF = 0.2  # below this world-model ball confidence the ball counts as unknown (neck scans)
 TRACK_MAX_AGE = 30  # cycles: older player tracks are left out of the view
 
@@ -136,10 +141,23 @@ def view_of(world: Any) -> View:
     return View(
         world.play_mode, world.side, world.x, world.y, world.vx, world.vy, world.body, world.neck,
         ball_pos, ball_vel, world.stamina, world.effort, world.body_params,
-        _infos(world.teammates, mates), _infos(world.opponents), world.view_width, world.ball_seen_ago,
+        _infos(world.teammates, mates), _infos(_opponents_of(world)), world.view_width, world.ball_seen_ago,
         float(getattr(world, "capacity", 1e9)), _half_left(world),
         getattr(world, "type_params", None), int(getattr(world.me, "type_id", 0)), mates,
     )  # fmt: skip
+
+
+def _opponents_of(world: Any) -> list[Any]:
+    """Opponent tracks plus the players of unknown side right next to us: the server names nobody it shows
+    only because he is within visible_distance (3 m) outside the view cone, and such a player behind the
+    ball holder is the one who tackles him; counting him as an opponent is the safe guess."""
+    opps = list(world.opponents)
+    players = getattr(world, "players", None)
+    if players is not None and hasattr(players, "side_tracks"):
+        for t in players.side_tracks(None):
+            if math.hypot(t.x - world.x, t.y - world.y) < UNKNOWN_NEAR:
+                opps.append(t)
+    return opps
 
 
 def _half_left(world: Any) -> int:
@@ -293,6 +311,9 @@ class Agent:
         self._prev_ball_vel = (0.0, 0.0)
         self._prev_ball_pos: tuple[float, float] | None = None
         self._kick_pred: tuple[tuple[float, float], tuple[float, float]] | None = None
+        self._intent: tuple[Action, int] | None = None  # multi-kick action and the cycle of its next kick
+        self._holds = 0  # consecutive with-ball decisions that held the ball
+        self._follow_until = -1  # after a dribble kick: run after the ball until this cycle
         self._kick_pred_age = 0
         self._cycle = 0
         self.last_action = ""  # short tag of the last decision (logs and tests)
@@ -595,19 +616,46 @@ class Agent:
         return self._positioning(v, ball, base, ours, our_ball=r.our_ball)
 
     def _with_ball(self, v: View, ball: tuple[float, float], mode: str, single: bool) -> str:
-        mates = wb.pass_targets(v.teammates)
-        snap = wb.snapshot(v.x, v.y, v.vx, v.vy, v.body, ball, v.ball_vel, mates, v.opponents, mode,
-                           self.unum, self._p, self.goalie, types=v.types, ptype=v.ptype,
-                           mate_types=v.mate_types)
-        action = wb.choose(snap)
+        if self._follow_until >= self._cycle and not single and not self._opponent_near(v, ball):
+            # we have just dribbled: run after the ball instead of kicking it again at once (a fresh
+            # decision every cycle sent the ball back and forth in front of the dribbler)
+            fx, fy = predict_ball(ball, v.ball_vel, FOLLOW_AHEAD)
+            cmd = self._go(v, fx, fy, tolerance=0.3, sprint=True)
+            if cmd is not None:
+                self.last_action = "dribble_run"
+                return cmd
+        action = self._intended(v, ball, single)
+        if action is None:
+            mates = wb.pass_targets(v.teammates)
+            snap = wb.snapshot(v.x, v.y, v.vx, v.vy, v.body, ball, v.ball_vel, mates, v.opponents, mode,
+                               self.unum, self._p, self.goalie, types=v.types, ptype=v.ptype,
+                               mate_types=v.mate_types)
+            action = wb.choose(snap, allow_hold=self._holds < HOLD_MAX)
         self.last_action = action.kind
+        self._holds = self._holds + 1 if action.kind == "hold" else 0
+        self._intent = None
         if action.score <= -1.0 and action.kind == "hold":
             cmd = wb.clear_kick(v.x, v.y, v.body, ball, v.ball_vel, self._p, v.vx, v.vy)
         else:
-            cmd = wb.kick_for(action, v.x, v.y, v.vx, v.vy, v.body, ball, v.ball_vel, self._p, single)
+            cmd, kicks = wb.kick_step(action, v.x, v.y, v.vx, v.vy, v.body, ball, v.ball_vel, self._p, single)
+            if kicks > 1 and not single:
+                self._intent = (action, self._cycle + 1)
+            elif action.kind == "dribble" and kicks == 1:
+                self._follow_until = self._cycle + DRIBBLE_FOLLOW
         log.info("%s %s at (%.1f, %.1f): %s -> %s (%s)", mode, self.unum, v.x, v.y, action.kind, cmd,
                  action.reason)
         return cmd
+
+    def _intended(self, v: View, ball: tuple[float, float], single: bool) -> Action | None:
+        """The action of a multi-kick plan started last cycle, kept unless an opponent is now near the ball
+        (then a fresh decision may need a quicker kick)."""
+        if self._intent is None or single or self._intent[1] != self._cycle or self._opponent_near(v, ball):
+            return None
+        return self._intent[0]
+
+    @staticmethod
+    def _opponent_near(v: View, ball: tuple[float, float]) -> bool:
+        return any(math.hypot(o.x - ball[0], o.y - ball[1]) < INTENT_OPP_RADIUS for o in v.opponents)
 
     def _power_for(self, v: View, urgent: bool) -> float:
         """Dash power cap of a move by urgency and stamina: non-urgent moves below STAMINA_FREE use only what

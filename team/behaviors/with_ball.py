@@ -50,30 +50,40 @@ def pass_targets(mates: Sequence[Any]) -> tuple[Any, ...]:
     return tuple(t for t in mates if not t.goalie and not (t.x < -42.0 and abs(t.y) < 12.0))
 
 
-def choose(snap: Snapshot) -> Action:
+def choose(snap: Snapshot, allow_hold: bool = True) -> Action:
     """The best action for the snapshot (the skills' interception model as reach model)."""
-    return decide_with_ball(snap, skill_intercept(snap))
+    return decide_with_ball(snap, skill_intercept(snap), allow_hold)
 
 
 def kick_for(action: Action, x: float, y: float, vx: float, vy: float, body: float, ball: tuple[float, float],
              ball_vel: tuple[float, float], params: Any, single: bool) -> str:
     """This cycle's command carrying out ``action`` (a kick; for a hold: stop the ball or face their goal)."""
+    return kick_step(action, x, y, vx, vy, body, ball, ball_vel, params, single)[0]
+
+
+def kick_step(action: Action, x: float, y: float, vx: float, vy: float, body: float,
+              ball: tuple[float, float], ball_vel: tuple[float, float], params: Any,
+              single: bool) -> tuple[str, int]:
+    """(command, kicks the plan needs from now on, this one included) for ``action``; 0 kicks for a turn.
+
+    A plan of more than one kick is an intention: the caller keeps the action for the next kicks instead of
+    deciding anew (a new decision half way round the body undoes the first kick)."""
     kp = kick_params(params)
     rel = (ball[0] - x, ball[1] - y)
     if action.kind == "hold" or action.speed <= 0.0:
         if math.hypot(*ball_vel) > 0.05:
             k = stop_ball(rel, ball_vel, body, kp)
             if k is not None:
-                return k
+                return k, 1
         want = math.atan2(THEIR_GOAL[1] - y, THEIR_GOAL[0] - x) * RAD
         d = normalize_angle(want - body)
-        return "(turn 0)" if abs(d) < 5.0 else f"(turn {round(d, 1):g})"
+        return ("(turn 0)" if abs(d) < 5.0 else f"(turn {round(d, 1):g})"), 0
     plan = plan_kick(rel, ball_vel, body, action.direction, min(action.speed, kp.speed_max), kp,
                      player_vel=(vx, vy), max_kicks=1 if single else 3)
     if plan is None:  # not kickable after all: a plain full kick along the direction
         d = normalize_angle(action.direction - body)
-        return kick_command(100.0, d)
-    return plan.command
+        return kick_command(100.0, d), 1
+    return plan.command, plan.n_kicks
 
 
 def clear_kick(x: float, y: float, body: float, ball: tuple[float, float], ball_vel: tuple[float, float],

@@ -19,6 +19,8 @@ KICK_ACCEL_MAX = 2.7
 GOAL_POST_Y = 7.01
 SHOT_RANGE = 30.0  # consider shots from at most this distance to the goal centre
 SHOT_POINTS = (-6.2, -4.4, -2.2, 0.0, 2.2, 4.4, 6.2)
+SHOT_MULTI_BELOW = 2.4  # one-kick shot speed below which a two-kick full-speed shot is also considered
+DRIBBLE_CLEAR = 0.15  # m beyond the collision distance the dribbled ball must pass the body
 DRIBBLE_DIRS = (-90.0, -60.0, -30.0, 0.0, 30.0, 60.0, 90.0)
 DRIBBLE_SPEED = 0.8
 DRIBBLE_CYCLES = 6  # the dribble target is where the ball is after this many cycles
@@ -29,8 +31,9 @@ CLEAR_TARGETS_Y = (-28.0, -14.0, 0.0, 14.0, 28.0)
 
 
 class Candidate(NamedTuple):
-    """One possible kick: kind, intended end point, first speed and unit direction, receiver unum (0 none) and
-    index in snap.teammates (-1 none)."""
+    """One possible kick: kind, intended end point, first speed and unit direction, receiver unum (0 none),
+    index in snap.teammates (-1 none) and the kicks it takes (more than one: the ball is first moved round
+    the body to where a full kick is possible)."""
 
     kind: str
     tx: float
@@ -40,6 +43,7 @@ class Candidate(NamedTuple):
     uy: float
     receiver: int
     mate: int = -1
+    kicks: int = 1
 
 
 def kick_accel(snap: Snapshot) -> float:
@@ -139,16 +143,26 @@ def generate(snap: Snapshot) -> list[Candidate]:
             v0 = d * (1.0 - decay) / (1.0 - decay**arrive)
             v0 = max(v0, d * (1.0 - decay) + 0.4)
             _kick("through", snap, tx, ty, v0, accel, t.unum, out, mate=i)
+    p = snap.me_params
+    clear = p.player_size + p.ball_size + DRIBBLE_CLEAR
     for ang in DRIBBLE_DIRS if may_dribble else ():
         ux, uy = math.cos(ang * DEG), math.sin(ang * DEG)
         v0 = min(DRIBBLE_SPEED, max_speed_along(ux, uy, accel, snap.ball_vx, snap.ball_vy))
         run = v0 * (1.0 - decay**DRIBBLE_CYCLES) / (1.0 - decay)
         ex, ey = bx + ux * run, by + uy * run
-        if v0 >= 0.3 and _inside(ex, ey, 0.5):
+        # one kick only: the ball must not run through the body (else the kick planner goes round it in
+        # several kicks and the dribble, valued as one kick, is slower than thought)
+        nx, ny = bx + ux * v0 - snap.x - snap.vx, by + uy * v0 - snap.y - snap.vy
+        if v0 >= 0.3 and _inside(ex, ey, 0.5) and math.hypot(nx, ny) > clear:
             out.append(Candidate("dribble", ex, ey, v0, ux, uy, snap.unum))
     if may_shoot and math.hypot(HALF_L - bx, by) <= SHOT_RANGE:
         for gy in SHOT_POINTS:
+            n = len(out)
             _kick("shoot", snap, HALF_L, gy, BALL_SPEED_MAX, accel, 0, out)
+            if may_dribble and (len(out) == n or out[-1].speed < SHOT_MULTI_BELOW):
+                dx, dy = HALF_L - bx, gy - by
+                d = math.hypot(dx, dy)
+                out.append(Candidate("shoot", HALF_L, gy, BALL_SPEED_MAX, dx / d, dy / d, 0, kicks=2))
     if bx < 10.0:
         tx = min(bx + 35.0, 40.0)
         for ty in CLEAR_TARGETS_Y:

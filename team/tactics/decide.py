@@ -69,7 +69,10 @@ def _horizon_to_exit(ev: Evaluator, c: Candidate, bx: float, by: float, cap: int
 
 
 def _eval_shot(ev: Evaluator, snap: Snapshot, c: Candidate) -> Outcome:
-    p, t_line, who = shot_success(ev, snap.ball_x, snap.ball_y, c.ty, c.speed)
+    delay = float(c.kicks - 1)
+    p, t_line, who = shot_success(ev, snap.ball_x, snap.ball_y, c.ty, c.speed, delay)
+    if delay > 0.0:  # the ball stays at our feet meanwhile: an opponent there first wins it
+        p *= _hold_success(ev, snap.ball_x, snap.ball_y, delay)[0]
     return Outcome(p, p * GOAL_GAIN + (1.0 - p) * _loss(c.tx, c.ty), (c.tx, c.ty), t_line, 0, who, NEVER)
 
 
@@ -92,12 +95,16 @@ def _eval_kick(ev: Evaluator, snap: Snapshot, c: Candidate, onside: list[Reacher
         lost = ev.ball_at(bx, by, c.ux, c.uy, c.speed, t_opp if t_opp < NEVER else horizon)
         return Outcome(0.0, _loss(*lost), lost, NEVER, 0, who_opp, t_opp)
     # The receiver takes the ball at his first reach, or lets it run to the target when he gets there in time.
+    # A dribbler always collects it at the target: his "first reach" is the ball still at his feet in the next
+    # cycle, and valuing that (a kick that gains nothing) made him tap the ball around himself.
     takes = [t_recv]
     if c.kind != "clear":
         r = recv[0]
         t_tgt = cycles_to_travel(math.hypot(c.tx - bx, c.ty - by), c.speed, ev.decay)
         t_run = r.delay + max(0.0, math.hypot(c.tx - r.x, c.ty - r.y) - r.radius) / r.speed
-        if t_run <= t_tgt <= horizon and math.ceil(t_tgt) > t_recv:
+        if c.kind == "dribble":
+            takes = [float(min(max(math.ceil(t_tgt - 1e-6), math.ceil(t_run - 1e-6), t_recv), horizon))]
+        elif t_run <= t_tgt <= horizon and math.ceil(t_tgt) > t_recv:
             takes.append(math.ceil(t_tgt))
     lim = min(horizon, math.ceil(takes[-1]) + OPP_LOOKAHEAD)
     t_opp, who_opp = ev.first_of(ev.opps, bx, by, c.ux, c.uy, c.speed, lim)
@@ -118,15 +125,20 @@ def _eval_kick(ev: Evaluator, snap: Snapshot, c: Candidate, onside: list[Reacher
     return best
 
 
-def _eval_hold(ev: Evaluator, snap: Snapshot) -> Outcome:
-    """Keeping the ball where it is: the nearest opponent's reach time against the cycles we need."""
-    bx, by = snap.ball_x, snap.ball_y
+def _hold_success(ev: Evaluator, bx: float, by: float, cycles: float) -> tuple[float, float, int]:
+    """(P(we keep a ball at our feet for `cycles`), nearest opponent's reach time, his unum)."""
     best, who = math.inf, 0
     for r in ev.opps:
         t = r.delay + max(0.0, math.hypot(r.x - bx, r.y - by) - r.radius) / r.speed
         if t < best:
             best, who = t, r.unum
-    p = 1.0 if math.isinf(best) else ev.success(best - HOLD_CYCLES)
+    return (1.0 if math.isinf(best) else ev.success(best - cycles)), best, who
+
+
+def _eval_hold(ev: Evaluator, snap: Snapshot) -> Outcome:
+    """Keeping the ball where it is: the nearest opponent's reach time against the cycles we need."""
+    bx, by = snap.ball_x, snap.ball_y
+    p, best, who = _hold_success(ev, bx, by, HOLD_CYCLES)
     score = p * field_value(bx, by) * HOLD_FACTOR + (1.0 - p) * _loss(bx, by)
     return Outcome(p, score, (bx, by), 0.0, snap.unum, who, best if best < NEVER else NEVER)
 
@@ -152,7 +164,8 @@ def _action(snap: Snapshot, c: Candidate | None, o: Outcome) -> Action:
                   _reason(c.kind, o), o.at, o.cycle)
 
 
-def _evaluate_all(snap: Snapshot, intercept: InterceptFn | None) -> list[tuple[Candidate | None, Outcome]]:
+def _evaluate_all(snap: Snapshot, intercept: InterceptFn | None,
+                  allow_hold: bool = True) -> list[tuple[Candidate | None, Outcome]]:
     ev = Evaluator(snap, intercept)
     line = snap.offside_line if snap.offside_line is not None else HALF_L
     check = offside_applies(snap.play_mode)
@@ -164,7 +177,7 @@ def _evaluate_all(snap: Snapshot, intercept: InterceptFn | None) -> list[tuple[C
         if goal_kick and o.cycle < NEVER and _in_our_area(*o.at):
             continue  # the ball must leave our penalty area before anyone touches it
         out.append((c, o))
-    if set_piece_rules(snap.play_mode)[0]:
+    if allow_hold and set_piece_rules(snap.play_mode)[0]:
         out.append((None, _eval_hold(ev, snap)))
     return out
 
@@ -175,15 +188,16 @@ def rank_actions(snap: Snapshot, intercept: InterceptFn | None = None) -> list[A
     return [_action(snap, c, o) for c, o in pairs]
 
 
-def decide_with_ball(snap: Snapshot, intercept: InterceptFn | None = None) -> Action:
+def decide_with_ball(snap: Snapshot, intercept: InterceptFn | None = None, allow_hold: bool = True) -> Action:
     """The best with-ball action for the snapshot (we are assumed to be able to kick the ball).
 
     `intercept` replaces the built-in reach model (e.g. team.tactics.reach.skill_intercept(snap)). In our
     restarts (free kick, kick-in, corner, goal kick, kick-off) there is no dribble and no hold; when no
-    kick is possible at all there, a hold action is returned with score -1.
+    kick is possible at all there, a hold action is returned with score -1. `allow_hold` False leaves the
+    hold out (a player who has held for a while must play the ball on).
     """
     best = None
-    for c, o in _evaluate_all(snap, intercept):
+    for c, o in _evaluate_all(snap, intercept, allow_hold):
         if best is None or o.score > best[1].score:
             best = (c, o)
     if best is None:

@@ -27,9 +27,11 @@ def on_target_probability(gy: float, dist: float, approach: float = 1.0) -> floa
     return max(0.0, 0.5 * (math.erf(hi) - math.erf(lo)))
 
 
-def shot_success(ev: Evaluator, bx: float, by: float, gy: float, v0: float) -> tuple[float, int, int]:
+def shot_success(ev: Evaluator, bx: float, by: float, gy: float, v0: float,
+                 delay: float = 0.0) -> tuple[float, int, int]:
     """(P(goal), cycles to the line, first blocking opponent unum or 0) for a kick at first speed v0 from
-    (bx, by) aimed at (52.5, gy)."""
+    (bx, by) aimed at (52.5, gy); the ball leaves `delay` cycles late (a multi-kick shot), which the
+    opponents gain."""
     dx, dy = HALF_L - bx, gy - by
     dist = math.hypot(dx, dy)
     if dx <= 0.0 or v0 <= 0.0:
@@ -42,7 +44,7 @@ def shot_success(ev: Evaluator, bx: float, by: float, gy: float, v0: float) -> t
     if ux < MIN_APPROACH:
         return 0.0, horizon, 0
     t_opp, who = ev.first_of(ev.opps, bx, by, ux, uy, v0, horizon)
-    p_free = 1.0 if t_opp >= NEVER else ev.success(t_opp - t_line)
+    p_free = 1.0 if t_opp >= NEVER else ev.success(t_opp - delay - t_line)
     return p_free * on_target_probability(gy, dist, ux), horizon, (0 if t_opp >= NEVER else who)
 
 

@@ -1,0 +1,120 @@
+"""With-ball play over several cycles, on constructed states: a dribble is collected at its target (not
+re-kicked at once), a multi-kick plan is carried through, the ball never runs through the dribbler's body,
+shots that need a second kick pay for the delay, and holding is limited. Oracles: the kick formula of the
+protocol doc (tests/test_behaviors.kick_result) and the ball model pos += v, v *= 0.94."""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from team.behaviors import with_ball as wb
+from team.tactics import Snapshot
+from team.tactics.candidates import DRIBBLE_CYCLES, generate
+from team.tactics.decide import decide_with_ball, rank_actions
+from team.tactics.evaluate import Evaluator
+from team.tactics.shoot import shot_success
+from team.tactics.snapshot import PlayerInfo
+from tests.test_behaviors import agent, cmd_of, kick_result, view
+
+GOALIE = PlayerInfo(1, 51.0, 0.0, 1.0, 0.0, 0.0, 180.0, True)
+
+
+def _after_kick(bx: float, by: float, vx: float, vy: float) -> tuple[tuple[float, float], ...]:
+    return (bx + vx, by + vy), (vx * 0.94, vy * 0.94)
+
+
+def test_dribbles_are_valued_where_the_dribbler_collects_the_ball() -> None:
+    snap = Snapshot(x=0.0, y=0.0, ball_x=0.6, ball_y=0.0, opponents=(PlayerInfo(4, 25.0, 10.0),))
+    dribbles = [a for a in rank_actions(snap) if a.kind == "dribble"]
+    assert dribbles
+    for a in dribbles:
+        # collected no earlier than the dribble's length, near its end point (not "at my feet next cycle")
+        assert a.receive_cycle >= DRIBBLE_CYCLES
+        assert math.hypot(a.receive_at[0] - a.target[0], a.receive_at[1] - a.target[1]) < 1.5
+
+
+@settings(max_examples=200, deadline=None)
+@given(r=st.floats(0.4, 1.05), ang=st.floats(-180.0, 180.0), body=st.floats(-180.0, 180.0),
+       vx=st.floats(-0.5, 0.5), vy=st.floats(-0.5, 0.5))
+def test_a_dribble_never_sends_the_ball_through_the_body(r: float, ang: float, body: float, vx: float,
+                                                         vy: float) -> None:
+    bx, by = r * math.cos(math.radians(ang)), r * math.sin(math.radians(ang))
+    snap = Snapshot(x=0.0, y=0.0, vx=vx, vy=vy, body=body, ball_x=bx, ball_y=by)
+    for c in generate(snap):
+        if c.kind != "dribble":
+            continue
+        # one step later: ball at b + v0 u, player at p + v (doc: both move, then collide when overlapping)
+        nx, ny = bx + c.ux * c.speed - vx, by + c.uy * c.speed - vy
+        assert math.hypot(nx, ny) > 0.3 + 0.085
+
+
+@settings(max_examples=100, deadline=None)
+@given(bx=st.floats(25.0, 45.0), by=st.floats(-15.0, 15.0), gy=st.floats(-6.0, 6.0),
+       gx=st.floats(40.0, 52.0), d1=st.floats(0.0, 3.0), d2=st.floats(0.0, 3.0))
+def test_a_later_shot_is_never_likelier_to_score(bx: float, by: float, gy: float, gx: float, d1: float,
+                                                  d2: float) -> None:
+    snap = Snapshot(x=bx - 0.6, y=by, ball_x=bx, ball_y=by, opponents=(dataclasses.replace(GOALIE, x=gx),))
+    ev = Evaluator(snap)
+    lo, hi = sorted((d1, d2))
+    assert shot_success(ev, bx, by, gy, 3.0, hi)[0] <= shot_success(ev, bx, by, gy, 3.0, lo)[0] + 1e-12
+
+
+def test_ball_behind_the_shooter_gives_a_full_speed_two_kick_shot() -> None:
+    # behind the body the one-kick rate is lowest: one kick cannot make a real shot from here
+    snap = Snapshot(x=38.0, y=0.0, body=0.0, ball_x=37.4, ball_y=0.0, opponents=(GOALIE,))
+    shots = [c for c in generate(snap) if c.kind == "shoot"]
+    assert any(c.kicks == 2 and c.speed == pytest.approx(3.0) for c in shots)
+    assert all(c.speed < 2.4 for c in shots if c.kicks == 1)
+    assert decide_with_ball(snap).kind == "shoot"
+
+
+def test_no_hold_when_holding_is_not_allowed() -> None:
+    # an opponent in front, nobody to pass to: holding is what it would do
+    snap = Snapshot(x=-20.0, y=0.0, ball_x=-19.4, ball_y=0.0,
+                    opponents=(PlayerInfo(9, -15.0, 0.0), PlayerInfo(10, -17.0, 3.0)))
+    assert decide_with_ball(snap, allow_hold=False).kind != "hold"
+
+
+def test_a_multi_kick_shot_is_carried_through_without_deciding_anew(monkeypatch: pytest.MonkeyPatch) -> None:
+    a = agent(9)
+    px, py, body = 38.0, 0.0, 0.0
+    bx, by = 37.4, 0.0
+    cmds = a.decide_view(view(x=px, y=py, body=body, ball=(bx, by), opponents=(GOALIE,)))
+    assert a.last_action == "shoot"
+    name, args = cmd_of(cmds)
+    assert name == "kick"
+    ball, vel = _after_kick(bx, by, *kick_result(px, py, body, bx, by, *args))
+    assert math.hypot(ball[0] - px, ball[1] - py) < 1.085  # the first kick keeps the ball in reach
+
+    def no_decision(*_a: object, **_k: object) -> None:
+        raise AssertionError("decided anew in the middle of a kick plan")
+
+    monkeypatch.setattr(wb, "choose", no_decision)
+    cmds = a.decide_view(view(x=px, y=py, body=body, ball=ball, ball_vel=vel, opponents=(GOALIE,)))
+    name, args = cmd_of(cmds)
+    assert name == "kick" and a.last_action == "shoot"
+    # the plan's second kick sends the ball towards the goal mouth, fast
+    vx, vy = kick_result(px, py, body, ball[0], ball[1], *args, ball_vel=vel)
+    assert vx > 2.0 and abs(ball[1] + vy * (52.5 - ball[0]) / vx) < 7.01
+
+
+def test_after_a_dribble_kick_the_dribbler_runs_after_the_ball() -> None:
+    a = agent(9)
+    px, py, body, pvx = 0.0, 0.0, 0.0, 0.5  # running forward with the ball
+    bx, by = 0.6, 0.0
+    opp = (PlayerInfo(4, 25.0, 10.0),)
+    cmds = a.decide_view(view(x=px, y=py, vx=pvx, body=body, ball=(bx, by), opponents=opp))
+    assert a.last_action == "dribble"
+    name, args = cmd_of(cmds)
+    assert name == "kick"
+    ball, vel = _after_kick(bx, by, *kick_result(px, py, body, bx, by, *args))
+    px, pvx = px + pvx, pvx * 0.4
+    assert math.hypot(ball[0] - px, ball[1] - py) < 1.085  # still kickable: the old agent kicked again here
+    name, args = cmd_of(a.decide_view(view(x=px, y=py, vx=pvx, body=body, ball=ball, ball_vel=vel,
+                                           opponents=opp)))
+    assert name == "dash" and args[0] > 50.0 and a.last_action == "dribble_run"
