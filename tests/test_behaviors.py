@@ -16,6 +16,7 @@ from hypothesis import strategies as st
 from team.agent import Agent, View
 from team.behaviors import goalie as gk
 from team.behaviors import situation as sit
+from team.behaviors import without_ball as nb
 from team.tactics.snapshot import PlayerInfo
 
 HOME = np.array(
@@ -522,3 +523,20 @@ def test_only_goal_side_players_press_their_ball() -> None:
     assert behind.last_action == "press"
     px, _ = behind.last_target
     assert px < ball[0]  # the press point is goal-side of the ball
+
+
+def test_the_opponent_on_the_ball_is_left_to_the_chaser_and_the_man_in_the_box_is_marked() -> None:
+    # helios' pattern: the ball on our goal line out wide, the cut-back receiver free near the penalty spot
+    holder, runner = PlayerInfo(9, -50.5, 20.0), PlayerInfo(10, -42.0, 3.0)
+    ball = (-50.0, 19.5)
+    targets = [tuple(HOME[r] + 0.5 * np.asarray(ball)) for r in range(11)]
+    markers = [r for r in range(1, 11) if HOME[r][0] < -15.0]
+    marks = nb.assign_marks(targets, markers, (holder, runner), ball)
+    assert len(marks) == 1
+    ((_row, (tx, ty)),) = marks.items()
+    assert math.hypot(tx - runner.x, ty - runner.y) < 2.0  # goal-side of the runner, not out at the ball
+    assert math.hypot(tx + 52.5, ty) < math.hypot(runner.x + 52.5, runner.y)
+    # an opponent 2 m or more off the ball is no holder: then he is the most dangerous and is marked
+    far = PlayerInfo(9, -47.0, 17.0)
+    marks = nb.assign_marks(targets, markers, (far, runner), ball)
+    assert any(math.hypot(tx - far.x, ty - far.y) < 2.0 for tx, ty in marks.values())

@@ -20,6 +20,7 @@ MIN_CONF = 0.3  # teammates/opponents with a lower track confidence are ignored 
 REACH_HORIZON = 60  # cycles searched for teammates/opponents
 MARK_RADIUS = 18.0  # m around a defender's formation target in which he looks for an opponent to mark
 MARK_DIST = 1.5
+HOLDER_DIST = 2.0  # m: the opponent this near the ball is on it (not marked, see assign_marks)
 OFFSIDE_MARGIN = 1.0
 TACKLE_DIST = 2.0
 
@@ -133,10 +134,16 @@ def assign_marks(targets: Sequence[tuple[float, float]], markers: Sequence[int],
                  ball: tuple[float, float]) -> dict[int, tuple[float, float]]:
     """Marking by danger: the opponents nearest our goal (team.tactics.mark.danger, field players known
     well enough, not far beyond the ball) are taken in order, each by the free marker whose formation
-    target is nearest him (within MARK_RADIUS), who goes goal-side of him. Every player computes the same
+    target is nearest him (within MARK_RADIUS), who goes goal-side of him. The opponent on the ball is left
+    to the chaser and the pressers: marking him too drew our centre backs out to the wing while helios
+    cut the ball back to a free man in our box (9 goals of a half). Every player computes the same
     assignment from (nearly) the same picture."""
+    holder = min(opps, key=lambda o: math.hypot(o.x - ball[0], o.y - ball[1]), default=None)
+    if holder is not None and math.hypot(holder.x - ball[0], holder.y - ball[1]) > HOLDER_DIST:
+        holder = None
     ranked = sorted(
-        (o for o in opps if o.conf >= MIN_CONF and not o.goalie and o.x < ball[0] + 15.0 and o.x < 10.0),
+        (o for o in opps if o.conf >= MIN_CONF and not o.goalie and o.x < ball[0] + 15.0 and o.x < 10.0
+         and o is not holder),
         key=lambda o: -danger(o.x, o.y, ball[0], ball[1]),
     )
     free = list(markers)
