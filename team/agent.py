@@ -32,6 +32,8 @@ from team.tactics.snapshot import Action, PlayerInfo
 log = logging.getLogger(__name__)
 
 BALL_DECAY = 0.94
+GOAL_LINE_X = 52.5
+GOAL_HALF_WIDTH = 7.01
 PREDICT_CYCLES = 3  # how far ahead the ball is extrapolated for positioning
 ARRIVE_TOLERANCE = 0.7  # m: move_to's "arrived" radius
 MOVE_TOLERANCE = 0.5  # m: re-`move` in before_kick_off when farther than this from the kick-off spot
@@ -66,7 +68,7 @@ KICK_PRED_CYCLES = 10  # cycles our own kick's prediction replaces an unseen bal
 HOLD_MAX = 3  # after this many holds in a row the ball must be played (holding on gives pressers time)
 DRIBBLE_FOLLOW = 2  # cycles after a dribble kick spent running after the ball, not kicking it
 FOLLOW_AHEAD = 2  # ... towards where it will be this many cycles later
-INTENT_OPP_RADIUS = 2.0  # m: an opponent this near the ball cancels a multi-kick intention (decide anew)
+INTENT_OPP_RADIUS = 2.0  # m: an opponent this near the ball ends a dribbler's run after the ball
 LOW_STAMINA_MARGIN = 50.0  # stamina this near the recovery threshold counts as exhausted
 LOW_POWER = 25.0  # dash power of exhausted players (the policy would allow 0): slow, but no standstill
 LOW_POWER_URGENT = 45.0
@@ -165,6 +167,19 @@ def _half_left(world: Any) -> int:
     game = getattr(world, "game", None)
     hc = int(getattr(game, "half_cycles", 3000) or 3000)
     return max(1, hc - int(world.time) % hc)
+
+
+def goes_in(ball: tuple[float, float], vel: tuple[float, float]) -> bool:
+    """True when the freely rolling ball crosses their goal line between the posts (a shot that scores
+    unless an opponent stops it)."""
+    vx, vy = vel
+    if vx <= 0.0:
+        return False
+    gap = GOAL_LINE_X - ball[0]
+    reach = vx / (1.0 - BALL_DECAY)  # x distance the ball still rolls
+    if gap <= 0.0 or reach <= gap:
+        return False
+    return abs(ball[1] + vy / vx * gap) < GOAL_HALF_WIDTH - 0.2
 
 
 def _fmt(v: float) -> str:
@@ -580,6 +595,12 @@ class Agent:
                 return self._our_restart(v, ball, base, dist, mode)
             return self._positioning(v, ball, base, ours, our_ball=False)
         # play_on / drop_ball
+        mid_plan = self._intent is not None and self._intent[1] == self._cycle
+        if not self.goalie and not mid_plan and goes_in(ball, v.ball_vel):
+            # our shot on its way in: nobody of ours touches it (teammates used to chase and stop our shots)
+            cmd = self._positioning(v, ball, base, ours, our_ball=True)
+            self.last_action = "let_in"
+            return cmd
         if dist <= kickable:
             return self._with_ball(v, ball, mode, single=False)
         # field players race among themselves: the goalie only leaves his line for balls in his area
@@ -647,9 +668,9 @@ class Agent:
         return cmd
 
     def _intended(self, v: View, ball: tuple[float, float], single: bool) -> Action | None:
-        """The action of a multi-kick plan started last cycle, kept unless an opponent is now near the ball
-        (then a fresh decision may need a quicker kick)."""
-        if self._intent is None or single or self._intent[1] != self._cycle or self._opponent_near(v, ball):
+        """The action of a multi-kick plan started last cycle (a fresh decision when an opponent came near
+        chose another shot point each cycle and the ball went round the shooter for six cycles)."""
+        if self._intent is None or single or self._intent[1] != self._cycle:
             return None
         return self._intent[0]
 

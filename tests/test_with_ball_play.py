@@ -118,3 +118,41 @@ def test_after_a_dribble_kick_the_dribbler_runs_after_the_ball() -> None:
     name, args = cmd_of(a.decide_view(view(x=px, y=py, vx=pvx, body=body, ball=ball, ball_vel=vel,
                                            opponents=opp)))
     assert name == "dash" and args[0] > 50.0 and a.last_action == "dribble_run"
+
+
+def _rolls_in(bx: float, by: float, vx: float, vy: float) -> bool:
+    """Brute force: step the ball (pos += v, v *= 0.94) until it stops or crosses x = 52.5."""
+    for _ in range(300):
+        nx, ny = bx + vx, by + vy
+        if nx >= 52.5:
+            y_line = by + (ny - by) * (52.5 - bx) / (nx - bx)
+            return abs(y_line) < 7.01
+        bx, by, vx, vy = nx, ny, vx * 0.94, vy * 0.94
+    return False
+
+
+@settings(max_examples=300, deadline=None)
+@given(bx=st.floats(20.0, 52.0), by=st.floats(-30.0, 30.0), vx=st.floats(-3.0, 3.0), vy=st.floats(-3.0, 3.0))
+def test_goes_in_agrees_with_stepping_the_ball(bx: float, by: float, vx: float, vy: float) -> None:
+    from team.agent import goes_in
+
+    got = goes_in((bx, by), (vx, vy))
+    # goes_in keeps 0.2 m off the posts: a ball it accepts must roll in; one it refuses may only graze a post
+    if got:
+        assert _rolls_in(bx, by, vx, vy)
+    elif _rolls_in(bx, by, vx, vy):
+        line_y = by + vy / vx * (52.5 - bx)
+        assert abs(line_y) > 7.01 - 0.2 - 1e-9 or vx / 0.06 < 52.5 - bx + 1.0
+
+
+def test_nobody_of_ours_touches_our_shot_on_its_way_in() -> None:
+    a = agent(9)
+    # the ball passes right by us towards the middle of their goal, fast
+    cmds = a.decide_view(view(x=45.0, y=0.5, body=0.0, ball=(44.6, 0.0), ball_vel=(2.2, 0.0),
+                              opponents=(GOALIE,)))
+    name, _ = cmd_of(cmds)
+    assert a.last_action == "let_in" and name != "kick"
+    # the same ball going wide is played
+    a = agent(9)
+    a.decide_view(view(x=45.0, y=0.5, body=0.0, ball=(44.6, 0.0), ball_vel=(2.2, 2.2), opponents=(GOALIE,)))
+    assert a.last_action != "let_in"
