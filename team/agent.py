@@ -615,6 +615,13 @@ class Agent:
             chaser = first and gk.in_our_area(fx, fy, 1.0)
         else:
             chaser = nb.i_chase(r, self.unum)
+        if not self.goalie and r.opp <= r.me:
+            # before chasing: the chaser is the one who usually gets within tackling range of a dribbler
+            # (he never tackled: 3 tackles of ours in a half while helios dribbled through our middle)
+            tk = nb.tackle_command(v.x, v.y, v.body, ball, v.opponents, kickable, we_first=False)
+            if tk is not None:
+                self.last_action = "tackle"
+                return tk
         if chaser:
             cmd = self._chase_cmd(v, ball, v.ball_vel)
             self.last_action = "chase"
@@ -629,11 +636,6 @@ class Agent:
                 cmd = self._go(v, tx, ty, tolerance=0.3, sprint=True)
                 if cmd is not None:
                     return cmd
-        if not self.goalie and r.opp <= r.me:
-            tk = nb.tackle_command(v.x, v.y, v.body, ball, v.opponents, kickable, we_first=False)
-            if tk is not None:
-                self.last_action = "tackle"
-                return tk
         return self._positioning(v, ball, base, ours, our_ball=r.our_ball)
 
     def _with_ball(self, v: View, ball: tuple[float, float], mode: str, single: bool) -> str:

@@ -540,3 +540,18 @@ def test_the_opponent_on_the_ball_is_left_to_the_chaser_and_the_man_in_the_box_i
     far = PlayerInfo(9, -47.0, 17.0)
     marks = nb.assign_marks(targets, markers, (far, runner), ball)
     assert any(math.hypot(tx - far.x, ty - far.y) < 2.0 for tx, ty in marks.values())
+
+
+def test_the_chaser_tackles_a_dribbler_in_reach_in_front_of_him() -> None:
+    # the only one of ours near: he is the chaser; the ball 1.15 m ahead (out of kick reach) at an opponent's
+    # feet. Doc §5.5: fail = (1.15 / 2)^6 = 0.04, so the tackle is nearly sure; chasing would hand helios
+    # another cycle to dribble on
+    a = agent(4)
+    v = view(x=-30.0, y=0.0, body=0.0, ball=(-28.85, 0.0), opponents=(PlayerInfo(9, -28.3, 0.1),))
+    name, args = cmd_of(a.decide_view(v))
+    assert a.last_action == "tackle" and name == "tackle"
+    assert abs(args[0]) <= 90.0  # pushed forwards, away from our goal
+    # the same ball loose (no opponent near it) is chased, not tackled
+    a = agent(4)
+    a.decide_view(view(x=-30.0, y=0.0, body=0.0, ball=(-28.85, 0.0), opponents=(PlayerInfo(9, -20.0, 0.0),)))
+    assert a.last_action == "chase"
