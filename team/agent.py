@@ -665,8 +665,8 @@ class Agent:
                 self._intent = (action, self._cycle + 1)
             elif action.kind == "dribble" and kicks == 1:
                 self._follow_until = self._cycle + DRIBBLE_FOLLOW
-        log.info("%s %s at (%.1f, %.1f): %s -> %s (%s)", mode, self.unum, v.x, v.y, action.kind, cmd,
-                 action.reason)
+        log.info("%s %s at (%.1f, %.1f): %s -> %s (%s; p %.2f)", mode, self.unum, v.x, v.y, action.kind, cmd,
+                 action.reason, action.success)
         return cmd
 
     def _intended(self, v: View, ball: tuple[float, float], single: bool) -> Action | None:

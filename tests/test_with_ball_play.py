@@ -156,3 +156,24 @@ def test_nobody_of_ours_touches_our_shot_on_its_way_in() -> None:
     a = agent(9)
     a.decide_view(view(x=45.0, y=0.5, body=0.0, ball=(44.6, 0.0), ball_vel=(2.2, 2.2), opponents=(GOALIE,)))
     assert a.last_action != "let_in"
+
+
+@settings(max_examples=40, deadline=None)
+@given(x=st.floats(-40.0, 40.0), y=st.floats(-25.0, 25.0), ox=st.floats(-8.0, 8.0), oy=st.floats(-8.0, 8.0))
+def test_kind_risk_only_lowers_success(x: float, y: float, ox: float, oy: float) -> None:
+    """The per-kind margin correction (KIND_RISK) takes cycles off: no action becomes likelier to succeed."""
+    import team.tactics.decide as dec
+
+    snap = Snapshot(x=x, y=y, ball_x=x + 0.6, ball_y=y, teammates=(PlayerInfo(7, x + 10.0, y + 5.0),),
+                    opponents=(PlayerInfo(4, x + ox, y + oy), GOALIE))
+    with_risk = {(a.kind, a.target, round(a.speed, 6)): a.success for a in rank_actions(snap)}
+    saved = dec.KIND_RISK
+    try:
+        dec.KIND_RISK = {}
+        without = {(a.kind, a.target, round(a.speed, 6)): a.success for a in rank_actions(snap)}
+    finally:
+        dec.KIND_RISK = saved
+    assert with_risk.keys() == without.keys()
+    for k, p in with_risk.items():
+        assert p <= without[k] + 1e-12, k
+    assert any(with_risk[k] < without[k] for k in with_risk if k[0] in saved)

@@ -37,6 +37,11 @@ OPP_LOOKAHEAD = 4  # cycles after the receiver's take that still matter for the 
 CLEAR_HORIZON = 30
 DRIBBLE_HORIZON = 20
 PASS_EXTRA = 6  # cycles beyond the ball's arrival at the target still checked
+# Cycles taken off the margin by kind: our chosen kicks kept the ball far less often than their success
+# said (self-play and helios halves, 2026-12-13: dribbles 0.88 predicted / 0.48 kept, clears 0.90 / 0.50,
+# through passes 0.83 / 0.30, passes 0.76 / 0.63); these shifts fit the outcomes best (least Brier score,
+# scripts/calibrate_actions.py). Picking the best of many noisy estimates favours the overrated ones.
+KIND_RISK = {"pass": 1.0, "through": 2.5, "dribble": 2.25, "clear": 2.0}
 
 
 class Outcome(NamedTuple):
@@ -114,8 +119,9 @@ def _eval_kick(ev: Evaluator, snap: Snapshot, c: Candidate, onside: list[Reacher
     factor = DRIBBLE_FACTOR if c.kind == "dribble" else 1.0
     loss = _loss(*ev.ball_at(bx, by, c.ux, c.uy, c.speed, t_opp if t_opp < NEVER else lim))
     best = None
+    risk = KIND_RISK.get(c.kind, 0.0)
     for tk in takes:
-        margin = lim + 3 - tk if t_opp >= NEVER else t_opp - tk
+        margin = (lim + 3 - tk if t_opp >= NEVER else t_opp - tk) - risk
         pk = ev.success(margin) * conf
         at = ev.ball_at(bx, by, c.ux, c.uy, c.speed, tk)
         sk = pk * field_value(at[0], at[1]) * factor + (1.0 - pk) * loss
