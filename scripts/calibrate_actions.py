@@ -35,9 +35,12 @@ def main(argv: list[str] | None = None) -> int:
         print(f"calibrate_actions: error: no usable decisions in {' '.join(args.dirs)} ({res.counts.line()})",
               file=sys.stderr)
         return 2
-    print(f"{len(args.dirs)} match director{'y' if len(args.dirs) == 1 else 'ies'}, team {args.team}: "
-          f"{res.counts.line()}")
-    print(oc.format_table(oc.calibrate(res.samples, SKILL_MARGIN_SCALE), SKILL_MARGIN_SCALE))
+    try:
+        print(f"{len(args.dirs)} match director{'y' if len(args.dirs) == 1 else 'ies'}, team {args.team}: "
+              f"{res.counts.line()}")
+        print(oc.format_table(oc.calibrate(res.samples, SKILL_MARGIN_SCALE), SKILL_MARGIN_SCALE))
+    except BrokenPipeError:  # e.g. `... | head`
+        sys.stderr.close()
     return 0
 
 

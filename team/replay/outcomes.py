@@ -326,17 +326,19 @@ def format_table(cals: Sequence[KindCalibration], scale: float) -> str:
     """Text table: per kind n, mean p, kept rate, Brier, the p buckets (n, kept rate) and the fitted shift."""
     heads = ["p<.4", ".4-.7", ".7-.9", ">=.9"]
     lines = [f"{'kind':8s} {'n':>5s} {'mean p':>6s} {'kept':>5s} {'Brier':>6s} | "
-             + " ".join(f"{h:>11s}" for h in heads) + f" | {'shift':>5s} {'Brier':>6s}"]
+             + " ".join(f"{h:>11s}" for h in heads) + " | shift Brier'"]
     for c in cals:
         cells = " ".join(f"{b.n:4d} {b.kept_rate:4.2f}  " if b.n else f"{'-':>4s}{'':7s}" for b in c.buckets)
         if c.shift is not None and c.brier_shifted is not None:
-            shift = f"{c.shift:5.2f} {c.brier_shifted:6.3f}"
+            edge = "*" if c.shift in (SHIFT_GRID[0], SHIFT_GRID[-1]) else " "
+            shift = f"{c.shift:5.2f}{edge}{c.brier_shifted:6.3f}"
         else:
             shift = f"{'-':>5s} {'-':>6s}"
         head = f"{c.kind:8s} {c.n:5d} {c.mean_p:6.2f} {c.kept_rate:5.2f} {c.brier:6.3f}"
         lines.append(f"{head} | {cells} | {shift}")
     lines.append(f"buckets: n and kept rate; shift: cycles s minimising the Brier score of "
-                 f"p' = sigmoid(logit p - s/{scale:g}) (n >= {MIN_FIT})")
+                 f"p' = sigmoid(logit p - s/{scale:g}) (n >= {MIN_FIT}; * at the end of the grid "
+                 f"{SHIFT_GRID[0]:g}..{SHIFT_GRID[-1]:g}: the best may lie beyond)")
     return "\n".join(lines)
 
 
