@@ -41,8 +41,8 @@ def test_dribbles_are_valued_where_the_dribbler_collects_the_ball() -> None:
 @settings(max_examples=200, deadline=None)
 @given(r=st.floats(0.4, 1.05), ang=st.floats(-180.0, 180.0), body=st.floats(-180.0, 180.0),
        vx=st.floats(-0.5, 0.5), vy=st.floats(-0.5, 0.5))
-def test_a_dribble_never_sends_the_ball_through_the_body(r: float, ang: float, body: float, vx: float,
-                                                         vy: float) -> None:
+def test_a_dribble_never_sends_the_ball_through_the_body_nor_behind_it(r: float, ang: float, body: float,
+                                                                       vx: float, vy: float) -> None:
     bx, by = r * math.cos(math.radians(ang)), r * math.sin(math.radians(ang))
     snap = Snapshot(x=0.0, y=0.0, vx=vx, vy=vy, body=body, ball_x=bx, ball_y=by)
     for c in generate(snap):
@@ -51,6 +51,9 @@ def test_a_dribble_never_sends_the_ball_through_the_body(r: float, ang: float, b
         # one step later: ball at b + v0 u, player at p + v (doc: both move, then collide when overlapping)
         nx, ny = bx + c.ux * c.speed - vx, by + c.uy * c.speed - vy
         assert math.hypot(nx, ny) > 0.3 + 0.085
+        # and never behind the body (unseen ground, and a turn before the run)
+        off = abs((math.degrees(math.atan2(c.uy, c.ux)) - body + 180.0) % 360.0 - 180.0)
+        assert off <= 90.0 + 1e-9
 
 
 @settings(max_examples=100, deadline=None)

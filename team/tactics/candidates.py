@@ -20,6 +20,7 @@ GOAL_POST_Y = 7.01
 SHOT_RANGE = 30.0  # consider shots from at most this distance to the goal centre
 SHOT_POINTS = (-6.2, -4.4, -2.2, 0.0, 2.2, 4.4, 6.2)
 SHOT_MULTI_BELOW = 2.4  # one-kick shot speed below which a two-kick full-speed shot is also considered
+DRIBBLE_MAX_OFF = 90.0  # deg: dribbles only within this angle of the body direction
 DRIBBLE_CLEAR = 0.15  # m beyond the collision distance the dribbled ball must pass the body
 DRIBBLE_DIRS = (-90.0, -60.0, -30.0, 0.0, 30.0, 60.0, 90.0)
 DRIBBLE_SPEED = 0.8
@@ -153,7 +154,10 @@ def generate(snap: Snapshot) -> list[Candidate]:
         # one kick only: the ball must not run through the body (else the kick planner goes round it in
         # several kicks and the dribble, valued as one kick, is slower than thought)
         nx, ny = bx + ux * v0 - snap.x - snap.vx, by + uy * v0 - snap.y - snap.vy
-        if v0 >= 0.3 and _inside(ex, ey, 0.5) and math.hypot(nx, ny) > clear:
+        # and not behind the body: the dribbler has not looked there (helios players 7-8 m away in a
+        # dribble's path, unseen, won half of such dribbles), and he must turn before he can run after it
+        off = abs((ang - snap.body + 180.0) % 360.0 - 180.0)
+        if v0 >= 0.3 and _inside(ex, ey, 0.5) and math.hypot(nx, ny) > clear and off <= DRIBBLE_MAX_OFF:
             out.append(Candidate("dribble", ex, ey, v0, ux, uy, snap.unum))
     if may_shoot and math.hypot(HALF_L - bx, by) <= SHOT_RANGE:
         for gy in SHOT_POINTS:
