@@ -607,7 +607,13 @@ class Agent:
         mates = v.teammates if self.goalie else tuple(t for t in v.teammates if not t.goalie)
         mm = self._type_models.lookup(v.types, v.mate_types) if v.types and v.mate_types else None
         r = nb.race(ball, v.ball_vel, me, p, v.effort, mates, v.opponents, mate_model=mm)
+        path = gk.shot_path(ball, v.ball_vel) if self.goalie else None
         if self.goalie:
+            if path is not None:  # a shot on target: dash (no turn) to where he can catch it
+                block = gk.block_dash(v.x, v.y, v.vx, v.vy, v.body, path, v.effort, self._p)
+                if block is not None:
+                    self.last_action = "block"
+                    return block[0]
             n = min(r.me, 40)
             fx = ball[0] + v.ball_vel[0] * (1 - BALL_DECAY**n) / (1 - BALL_DECAY)
             fy = ball[1] + v.ball_vel[1] * (1 - BALL_DECAY**n) / (1 - BALL_DECAY)
@@ -628,14 +634,12 @@ class Agent:
             if cmd is not None:
                 return cmd
             return self._go_or_face(v, ball[0], ball[1], ball, "chase", sprint=True)
-        if self.goalie:
-            path = gk.shot_path(ball, v.ball_vel)
-            if path is not None:  # a shot on target he cannot intercept by the race: into its path
-                self.last_action = "block"
-                tx, ty = gk.block_point(v.x, v.y, path)
-                cmd = self._go(v, tx, ty, tolerance=0.3, sprint=True)
-                if cmd is not None:
-                    return cmd
+        if path is not None:  # the goalie and a shot on target he cannot reach in time: into its path
+            self.last_action = "block"
+            tx, ty = gk.block_point(v.x, v.y, path)
+            cmd = self._go(v, tx, ty, tolerance=0.3, sprint=True)
+            if cmd is not None:
+                return cmd
         return self._positioning(v, ball, base, ours, our_ball=r.our_ball)
 
     def _with_ball(self, v: View, ball: tuple[float, float], mode: str, single: bool) -> str:

@@ -555,3 +555,73 @@ def test_the_chaser_tackles_a_dribbler_in_reach_in_front_of_him() -> None:
     a = agent(4)
     a.decide_view(view(x=-30.0, y=0.0, body=0.0, ball=(-28.85, 0.0), opponents=(PlayerInfo(9, -20.0, 0.0),)))
     assert a.last_action == "chase"
+
+
+def _in_catch_rect(px: float, py: float, body: float, d: float, bx: float, by: float, safety: float) -> bool:
+    a = math.radians(body + d)
+    rx, ry = bx - px, by - py
+    along = rx * math.cos(a) + ry * math.sin(a)
+    lateral = -rx * math.sin(a) + ry * math.cos(a)
+    return -1e-9 <= along <= 1.2 - safety + 1e-9 and abs(lateral) <= 0.5 - safety + 1e-9
+
+
+@settings(max_examples=300, deadline=None)
+@given(r=st.floats(0.0, 1.6), ang=st.floats(-180.0, 180.0), body=st.floats(-180.0, 180.0))
+def test_catch_dir_finds_a_catch_exactly_when_one_exists(r: float, ang: float, body: float) -> None:
+    """Oracle: a 0.25-degree grid of catch directions in [-90, 90] against the doc's rectangle (shrunk by the
+    safety margin)."""
+    bx, by = r * math.cos(math.radians(ang)), r * math.sin(math.radians(ang))
+    d = gk.catch_dir(0.0, 0.0, body, (bx, by))
+    s = gk.CATCH_SAFETY
+    exists = any(_in_catch_rect(0.0, 0.0, body, k / 4.0, bx, by, s) for k in range(-360, 361))
+    if d is not None:
+        assert -90.0 <= d <= 90.0 and _in_catch_rect(0.0, 0.0, body, d, bx, by, s)
+    else:
+        # only the grid's resolution may find a catch that the exact solution misses, right at the edge
+        assert not exists or not any(_in_catch_rect(0.0, 0.0, body, k / 4.0, bx, by, s - 0.01)
+                                     for k in range(-360, 361))
+
+
+# (body, aim): every direction the goalie may face; left out are the three where the shot runs behind his
+# back (body 45/90 with aim -3.5, body -60 with aim 3.5), which no dash or turn-and-dash stops in 3 cycles
+SHOTS = [(b, a) for b in (0.0, 45.0, -60.0, 90.0, 135.0) for a in (-3.5, 2.5, 3.5)
+         if (b, a) not in ((45.0, -3.5), (90.0, -3.5), (-60.0, 3.5))]
+
+
+@pytest.mark.parametrize(("body", "aim"), SHOTS)
+def test_goalie_dashes_into_a_close_shot_and_catches_it(body: float, aim: float) -> None:
+    """Closed loop with the doc's physics (dash: v += a(dir); pos += v; v *= 0.4; turn / (1 + 5 |v|); ball:
+    pos += v, v *= 0.94; catch rectangle 1.2 x 1.0): a shot from 10.5 m passing 1-2 m beside the goalie is
+    caught or kicked away (the previous goalie let the one at body 135, aim 3.5 in)."""
+    a = agent(1, goalie=True)
+    px, py, pvx, pvy = -48.0, 0.0, 0.0, 0.0
+    bx, by = -42.0, 0.0
+    dx, dy = -52.5 - bx, aim - by
+    d = math.hypot(dx, dy)
+    bvx, bvy = 2.7 * dx / d, 2.7 * dy / d
+    for _ in range(6):
+        cmds = a.decide_view(view(x=px, y=py, vx=pvx, vy=pvy, body=body, ball=(bx, by), ball_vel=(bvx, bvy),
+                                  opponents=(PlayerInfo(9, -41.0, 0.0),)))
+        name, args = cmd_of(cmds)
+        if name == "catch":
+            assert _in_catch_rect(px, py, body, args[0], bx, by, 0.0)
+            return
+        if name == "kick":  # behind him, but in reach: kicked away
+            assert math.hypot(bx - px, by - py) <= 0.3 + 0.085 + 0.7
+            return
+        assert name in ("dash", "turn"), cmds
+        if name == "turn":
+            body += args[0] / (1.0 + 5.0 * math.hypot(pvx, pvy))
+        else:
+            power, th = args
+            off = abs(th)
+            rate = 0.4 + 0.6 * (1.0 - off / 90.0) if off <= 90.0 else 0.7 - 0.3 * (1.0 - (off - 90.0) / 90.0)
+            acc = power * 0.006 * rate
+            pvx += acc * math.cos(math.radians(body + th))
+            pvy += acc * math.sin(math.radians(body + th))
+        px, py = px + pvx, py + pvy
+        pvx, pvy = pvx * 0.4, pvy * 0.4
+        bx, by = bx + bvx, by + bvy
+        bvx, bvy = bvx * 0.94, bvy * 0.94
+        assert bx > -52.5, "the shot went in"
+    raise AssertionError("no catch")

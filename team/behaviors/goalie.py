@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import math
 
+from team.body import DEFAULT_BODY, BodyParams, dash_accel, turn_actual, turn_moment_for
 from team.geometry import RAD, normalize_angle
 
 GOAL_X = -52.5
@@ -23,6 +24,7 @@ MIN_DEPTH = 1.0  # m in front of the goal line at least ...
 MAX_OUT = 5.0  # ... and at most, so that a dribbler cannot walk round him
 BALL_DECAY = 0.94
 SHOT_MARGIN = 0.5  # m outside a post that still counts as on target (noise)
+BLOCK_REACH = 0.95  # m: a ball this near (inside the kickable area) can be kicked away if not caught
 BLOCK_SPEED = 0.8  # m a cycle the goalie covers on the way to a shot's path (accelerating from rest)
 
 
@@ -32,22 +34,72 @@ def in_our_area(x: float, y: float, margin: float = 0.0) -> bool:
 
 
 def catch_dir(x: float, y: float, body: float, ball: tuple[float, float]) -> float | None:
-    """The catch direction D (relative to the body) that puts the ball on the catch rectangle's axis, or None
-    when the ball is out of catch reach (farther than the length, or behind: |D| > 90)."""
+    """The catch direction D (relative to the body) that puts the ball inside the catch rectangle, or None
+    when it is out of catch reach. Up to the rectangle's length the ball goes on its axis; beyond it (up to
+    the far corner, sqrt(l^2 + w^2/4) = 1.3 m) the rectangle is aimed past the ball so that the ball lies at
+    its end beside the axis: shots at 1.22 m went in past our goalie."""
     dx, dy = ball[0] - x, ball[1] - y
     d = math.hypot(dx, dy)
-    if d > CATCH_LEN - CATCH_SAFETY:
+    along_max, half_w = CATCH_LEN - CATCH_SAFETY, CATCH_HALF_W - CATCH_SAFETY
+    if d > math.hypot(along_max, half_w):
         return None
-    rel = normalize_angle(math.atan2(dy, dx) * RAD - body) if d > 1e-6 else 0.0
-    if abs(rel) > 90.0:
-        # clamped to +-90: the ball is still caught when its lateral offset fits in the half width
-        clamped = math.copysign(90.0, rel)
-        lateral = d * math.sin(math.radians(rel - clamped))
-        along = d * math.cos(math.radians(rel - clamped))
-        if along < CATCH_SAFETY or abs(lateral) > CATCH_HALF_W - CATCH_SAFETY:
-            return None
-        return clamped
-    return rel
+    rel = normalize_angle(math.atan2(dy, dx) * RAD - body) if d > 0.0 else 0.0
+    offset = 0.0 if d <= along_max else math.degrees(math.acos(along_max / d))
+    best = None
+    for cand in (rel - offset, rel + offset):
+        cand = normalize_angle(cand)
+        if abs(cand) > 90.0:
+            cand = math.copysign(90.0, cand)
+        # the ball in the rectangle's frame for this direction
+        a = math.radians(rel - cand)
+        along, lateral = d * math.cos(a), d * math.sin(a)
+        inside = 0.0 <= along <= along_max + 1e-9 and abs(lateral) <= half_w + 1e-9
+        if inside and (best is None or abs(cand) < abs(best)):
+            best = cand
+    return best
+
+
+def _dash_run(x: float, y: float, vx: float, vy: float, body: float, theta: float, k: int, effort: float,
+              p: BodyParams) -> tuple[float, float]:
+    """Position after k full dashes in direction theta (relative to body): v += a; pos += v; v *= decay."""
+    acc = dash_accel(p.max_dash_power, theta, effort, p)
+    ux, uy = math.cos(math.radians(body + theta)), math.sin(math.radians(body + theta))
+    for _ in range(k):
+        vx, vy = vx + acc * ux, vy + acc * uy
+        sp = math.hypot(vx, vy)
+        if sp > p.player_speed_max:
+            vx, vy = vx * p.player_speed_max / sp, vy * p.player_speed_max / sp
+        x, y = x + vx, y + vy
+        vx, vy = vx * p.player_decay, vy * p.player_decay
+    return x, y
+
+
+def _stops_it(x: float, y: float, body: float, ball: tuple[float, float], reach: float) -> bool:
+    return catch_dir(x, y, body, ball) is not None or math.hypot(ball[0] - x, ball[1] - y) <= reach
+
+
+def block_dash(x: float, y: float, vx: float, vy: float, body: float, path: list[tuple[float, float]],
+               effort: float = 1.0, p: BodyParams = DEFAULT_BODY,
+               reach: float = BLOCK_REACH) -> tuple[str, tuple[float, float]] | None:
+    """(command, aim point) that brings the goalie where he can stop one of the shot's sampled positions
+    (path[k-1] is where the ball is k cycles on): dashing straight at it without turning (v19 dashes in any
+    direction; our goalie turned while shots went by 1.6-2 m from him), or, when that cannot make it, one
+    turn to face it and then dashes. Stopped: catchable there (in front of him) or within kicking ``reach``.
+    The earliest position wins; None when none can be reached."""
+    for k, ball in enumerate(path, start=1):
+        bx, by = ball
+        theta = normalize_angle(math.atan2(by - (y + vy), bx - (x + vx)) * RAD - body)
+        px, py = _dash_run(x, y, vx, vy, body, theta, k, effort, p)
+        if _stops_it(px, py, body, ball, reach):
+            return f"(dash {p.max_dash_power:g} {round(theta):d})", ball
+        if k >= 2:  # turn now (inertia shrinks it while moving), dash k - 1 times facing the ball
+            turned = normalize_angle(body + turn_actual(theta, math.hypot(vx, vy), p.inertia_moment))
+            tx, ty, tvx, tvy = x + vx, y + vy, vx * p.player_decay, vy * p.player_decay
+            th2 = normalize_angle(math.atan2(by - (ty + tvy), bx - (tx + tvx)) * RAD - turned)
+            px, py = _dash_run(tx, ty, tvx, tvy, turned, th2, k - 1, effort, p)
+            if _stops_it(px, py, turned, ball, reach):
+                return f"(turn {turn_moment_for(theta, math.hypot(vx, vy), p.inertia_moment):.4g})", ball
+    return None
 
 
 def guard_point(ball: tuple[float, float], reach: float = GUARD_REACH) -> tuple[float, float]:
