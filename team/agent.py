@@ -795,6 +795,12 @@ class Agent:
                 tx, ty = clamp(tx, *GOALIE_X), clamp(ty, *GOALIE_Y)
             else:
                 tx, ty = gk.guard_point(bp)
+                urgent = ball[0] < URGENT_X
+                power = min(self._power_for(v, urgent), self._pace_cap(v, urgent))
+                cmd = gk.guard_step(v.x, v.y, v.vx, v.vy, v.body, (tx, ty), ball, power)
+                if cmd is not None:
+                    self.last_action, self.last_target = "guard", (tx, ty)
+                    return cmd
             return self._go_or_face(v, tx, ty, ball, "guard")
         tag = "formation"
         press = kind == "play" and not our_ball and bp[0] < PRESS_X

@@ -625,3 +625,38 @@ def test_goalie_dashes_into_a_close_shot_and_catches_it(body: float, aim: float)
         bvx, bvy = bvx * 0.94, bvy * 0.94
         assert bx > -52.5, "the shot went in"
     raise AssertionError("no catch")
+
+
+def test_goalie_follows_a_crossing_ball_facing_it() -> None:
+    """Closed loop, doc physics (dash with the v19 direction rates, turn / (1 + 5 |v|), decay 0.4): the ball
+    rolls across in front of our box; the goalie keeps near his guard point and keeps facing the ball (the
+    old goalie walked along his line body first, 70-110 degrees off the ball when shots came)."""
+    a = agent(1, goalie=True)
+    bx, by, bvy = -38.0, -14.0, 1.0
+    px, py = gk.guard_point((bx, by))
+    pvx = pvy = 0.0
+    body = math.degrees(math.atan2(by - py, bx - px))
+    worst_face, worst_gap = 0.0, 0.0
+    for cycle in range(40):
+        cmds = a.decide_view(view(x=px, y=py, vx=pvx, vy=pvy, body=body, ball=(bx, by), ball_vel=(0.0, bvy),
+                                  opponents=(PlayerInfo(9, bx + 1.0, by),)))
+        name, args = cmd_of(cmds)
+        if name == "turn":
+            body += args[0] / (1.0 + 5.0 * math.hypot(pvx, pvy))
+        elif name == "dash":
+            power, th = args
+            off = abs((th + 180.0) % 360.0 - 180.0)
+            rate = 0.4 + 0.6 * (1.0 - off / 90.0) if off <= 90.0 else 0.7 - 0.3 * (1.0 - (off - 90.0) / 90.0)
+            acc = power * 0.006 * rate
+            pvx += acc * math.cos(math.radians(body + th))
+            pvy += acc * math.sin(math.radians(body + th))
+        px, py = px + pvx, py + pvy
+        pvx, pvy = pvx * 0.4, pvy * 0.4
+        by += bvy
+        if cycle >= 3:
+            face = abs((math.degrees(math.atan2(by - py, bx - px)) - body + 180.0) % 360.0 - 180.0)
+            gx, gy = gk.guard_point((bx, by))
+            worst_face = max(worst_face, face)
+            worst_gap = max(worst_gap, math.hypot(gx - px, gy - py))
+    assert worst_face < 45.0
+    assert worst_gap < 1.5

@@ -25,6 +25,10 @@ MAX_OUT = 5.0  # ... and at most, so that a dribbler cannot walk round him
 BALL_DECAY = 0.94
 SHOT_MARGIN = 0.5  # m outside a post that still counts as on target (noise)
 BLOCK_REACH = 0.95  # m: a ball this near (inside the kickable area) can be kicked away if not caught
+GUARD_TOLERANCE = 0.5  # m: at his guard point the goalie only turns to face the ball
+SIDESTEP_MAX = 4.0  # m: nearer guard points are reached stepping sideways/back, facing the ball
+FACE_SLACK = 40.0  # deg: more off the ball than this, the goalie turns to face it ...
+TURN_BALL_DIST = 15.0  # ... when the ball is farther than this (no shot can come in the cycle he turns)
 BLOCK_SPEED = 0.8  # m a cycle the goalie covers on the way to a shot's path (accelerating from rest)
 
 
@@ -100,6 +104,27 @@ def block_dash(x: float, y: float, vx: float, vy: float, body: float, path: list
             if _stops_it(px, py, turned, ball, reach):
                 return f"(turn {turn_moment_for(theta, math.hypot(vx, vy), p.inertia_moment):.4g})", ball
     return None
+
+
+def guard_step(x: float, y: float, vx: float, vy: float, body: float, target: tuple[float, float],
+               ball: tuple[float, float], power: float, tolerance: float = GUARD_TOLERANCE) -> str | None:
+    """The goalie's move to a near guard point without turning away from the ball: a side/back step by an
+    omni-directional dash while he faces the ball, a turn to face it when he is at his point (or the ball
+    is far enough away to spare the cycle). None when the point is far: run there (turn, dash) instead.
+    At helios' goals our goalie's body pointed 70-110 degrees off the ball when the shot came (he had
+    walked along his line body first) and he turned while it went by."""
+    tx, ty = target
+    gap = math.hypot(tx - (x + vx), ty - (y + vy))
+    if gap > SIDESTEP_MAX:
+        return None
+    to_ball = normalize_angle(math.atan2(ball[1] - y, ball[0] - x) * RAD - body)
+    far_ball = math.hypot(ball[0] - x, ball[1] - y) > TURN_BALL_DIST
+    if gap <= tolerance or (abs(to_ball) > FACE_SLACK and far_ball):
+        if abs(to_ball) < 3.0:
+            return "(turn 0)"
+        return f"(turn {turn_moment_for(to_ball, math.hypot(vx, vy)):.4g})"
+    theta = normalize_angle(math.atan2(ty - (y + vy), tx - (x + vx)) * RAD - body)
+    return f"(dash {max(power, 0.0):.4g} {round(theta):d})"
 
 
 def guard_point(ball: tuple[float, float], reach: float = GUARD_REACH) -> tuple[float, float]:
