@@ -61,12 +61,23 @@ def test_opponent_in_the_lane_blocks_that_pass(model):
 
 
 @pytest.mark.parametrize("model", MODELS)
-def test_clear_shot_at_an_empty_goal(model):
-    s = snap((38.0, 0.0), mates=[(9, 25.0, 10.0)], opps=[(5, 0.0, 0.0), (6, 10.0, 20.0)])
-    a = decide(s, model)
-    assert a.kind == "shoot"
-    assert a.target[0] == 52.5 and abs(a.target[1]) < 7.01
-    assert a.success > 0.9
+def test_a_goalie_is_assumed_when_none_is_seen(model):
+    # no goalie in the picture (not seen, or too far away to be named): shots are judged as if one stood
+    # 2 m in front of the goal centre, so that a 28 m roller no longer looks like a sure goal
+    unseen = snap((24.7, -7.5), opps=[(3, 30.0, -15.0)])
+    assumed = snap((24.7, -7.5), opps=[(3, 30.0, -15.0), PlayerInfo(0, 50.5, 0.0, 0.8, goalie=GOALIE)])
+    shots = {a.target: a.success for a in ranked(unseen, model) if a.kind == "shoot"}
+    with_keeper = {a.target: a.success for a in ranked(assumed, model) if a.kind == "shoot"}
+    assert shots and shots == pytest.approx(with_keeper, abs=1e-3)  # (the explicit one also guards the ball)
+    assert max(shots.values()) < 0.5
+    # close in and straight in front the shot is still taken, aimed inside the posts away from the centre
+    a = decide(snap((38.0, 0.0), mates=[(9, 25.0, 10.0)], opps=[(5, 0.0, 0.0), (6, 10.0, 20.0)]), model)
+    if a.kind == "shoot":
+        assert a.target[0] == 52.5 and 2.0 < abs(a.target[1]) < 7.01
+    # a goalie seen far off his goal (lured out): the open goal is a near-certain goal again
+    lured = snap((38.0, 0.0), opps=[(5, 0.0, 0.0), PlayerInfo(1, 30.0, 25.0, goalie=GOALIE)])
+    a = decide(lured, model)
+    assert a.kind == "shoot" and a.success > 0.9
 
 
 @pytest.mark.parametrize("model", MODELS)

@@ -25,6 +25,9 @@ OPP_DELAY = 1.0  # nobody can react to a kick in the cycle it is made: opponents
 GOALIE_DELAY = 1.5  # a goalie in his area must also turn/accelerate sideways before he can move across
 UNCERTAIN_RADIUS = 2.0  # extra reach radius of an opponent with conf 0
 NEVER = 10_000
+GOALIE_ZONE = 6.0  # m: an opponent this near their goal mouth may be their (unnamed) goalie
+VIRTUAL_GOALIE_DEPTH = 2.0  # m in front of their goal line: where an unseen goalie is assumed for shots
+VIRTUAL_GOALIE_CONF = 0.8
 
 # (player, ball_x, ball_y, ball_vx, ball_vy, horizon) -> first cycle (1..horizon) the player can reach the
 # ball, or None / a value > horizon when he cannot within the horizon.
@@ -129,7 +132,7 @@ def self_reacher(snap: Snapshot, direction: float) -> Reacher:
 class Evaluator:
     """Reach checks for one snapshot: opponent and teammate reachers prepared once; optional InterceptFn."""
 
-    __slots__ = ("center", "decay", "intercept", "mates", "opps", "scale")
+    __slots__ = ("center", "decay", "intercept", "mates", "opps", "scale", "shot_opps")
 
     def __init__(self, snap: Snapshot, intercept: InterceptFn | None = None,
                  opp_delay: float = OPP_DELAY) -> None:
@@ -139,6 +142,13 @@ class Evaluator:
         self.center = float(getattr(intercept, "margin_center", MARGIN_CENTER))
         self.scale = float(getattr(intercept, "margin_scale", MARGIN_SCALE))
         self.opps = [make_reacher(o, snap.params_of(o.ptype), True, opp_delay) for o in snap.opponents]
+        # shots always face a goalie: when none is known (not seen, or seen too far away to be named), one
+        # is assumed in front of the goal mouth (a shooter took 'nobody can block' for p = 1 from 28 m)
+        self.shot_opps = self.opps
+        near_goal = HALF_L - GOALIE_ZONE
+        if not any(o.goalie or (o.x > near_goal and abs(o.y) < GOALIE_ZONE) for o in snap.opponents):
+            keeper = PlayerInfo(0, HALF_L - VIRTUAL_GOALIE_DEPTH, 0.0, VIRTUAL_GOALIE_CONF, goalie=True)
+            self.shot_opps = [*self.opps, make_reacher(keeper, snap.params_of(-1), True, opp_delay)]
         self.mates = [make_reacher(t, snap.params_of(t.ptype), False) for t in snap.teammates]
 
     def first_reach(self, r: Reacher, bx: float, by: float, ux: float, uy: float, v0: float,
