@@ -132,6 +132,13 @@ def test_field_value_shape():
     assert field_value(-40.0, 0.0) < field_value(-34.0, 0.0) - 0.1  # own penalty area penalised
     assert field_value(53.0, 0.0) == 0.0 and field_value(0.0, -34.5) == 0.0
     assert all(0.0 <= field_value(x, y) <= 1.0 for x in range(-52, 53, 4) for y in range(-34, 35, 4))
+    # by their goal line out wide (a sliver of goal to shoot at) the ball is worth less than in front of goal
+    assert field_value(49.0, -16.0) < field_value(44.0, -5.0) - 0.1
+    assert field_value(51.0, -15.0) < field_value(41.5, 0.0)
+    # the goal angle itself: the mouth seen from the penalty spot is 2 atan(7.01 / 11)
+    from team.tactics.field_value import goal_angle
+    assert goal_angle(41.5, 0.0) == pytest.approx(2.0 * math.atan2(7.01, 11.0))
+    assert goal_angle(52.5, 3.0) == 0.0 and goal_angle(50.0, -16.0) < 0.3
 
 
 def test_should_tackle_from_a_snapshot():

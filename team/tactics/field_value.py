@@ -9,6 +9,16 @@ HALF_L = 52.5
 HALF_W = 34.0
 PENALTY_X = 52.5 - 16.5
 PENALTY_HALF_W = 20.16
+GOAL_POST_Y = 7.01
+REF_ANGLE = 2.0 * math.atan2(GOAL_POST_Y, 11.0)  # the mouth seen from the penalty spot (64.9 degrees)
+
+
+def goal_angle(x: float, y: float) -> float:
+    """Angle (rad) their goal mouth (posts at (52.5, +-7.01)) makes at (x, y); 0 on or behind the line."""
+    dx = HALF_L - x
+    if dx <= 0.0:
+        return 0.0
+    return math.atan2(GOAL_POST_Y - y, dx) - math.atan2(-GOAL_POST_Y - y, dx)
 
 
 def field_value(x: float, y: float) -> float:
@@ -17,7 +27,14 @@ def field_value(x: float, y: float) -> float:
         return 0.0
     fx = (x + HALF_L) / (2.0 * HALF_L)
     dg = math.hypot(HALF_L - x, y)
-    v = 0.55 * fx + 0.45 * math.exp(-dg / 18.0) - 0.12 * (y / HALF_W) ** 2
+    # near their goal what counts is the goal mouth one can shoot at: by their goal line out wide it is a
+    # sliver, and a dribbler valued it like the penalty spot, ran into the corner and lost the ball there
+    # (full effect within 20 m of the goal, none beyond 40 m, where the term hardly counts anyway)
+    mouth = goal_angle(x, y)
+    shot = 0.4 + 0.6 * (mouth / REF_ANGLE if mouth < REF_ANGLE else 1.0)
+    w = (40.0 - dg) / 20.0
+    shot = 1.0 - (1.0 - shot) * (0.0 if w < 0.0 else 1.0 if w > 1.0 else w)
+    v = 0.55 * fx + 0.45 * math.exp(-dg / 18.0) * shot - 0.12 * (y / HALF_W) ** 2
     if x < -PENALTY_X and -PENALTY_HALF_W < y < PENALTY_HALF_W:
         v -= 0.15
     return 0.0 if v < 0.0 else 1.0 if v > 1.0 else v
