@@ -582,6 +582,23 @@ def test_catch_dir_finds_a_catch_exactly_when_one_exists(r: float, ang: float, b
                                      for k in range(-360, 361))
 
 
+def _move(px: float, py: float, pvx: float, pvy: float, body: float, name: str,
+          args: list[float]) -> tuple[float, float, float, float, float]:
+    """One cycle of a player by the doc's formulas: turn / (1 + 5 |v|); dash a = power * 0.006 * rate(dir)
+    (1 ahead, 0.4 side, 0.7 back, linear between); v += a; pos += v; v *= 0.4."""
+    if name == "turn":
+        body += args[0] / (1.0 + 5.0 * math.hypot(pvx, pvy))
+    elif name == "dash":
+        power, th = args
+        off = abs((th + 180.0) % 360.0 - 180.0)
+        rate = 0.4 + 0.6 * (1.0 - off / 90.0) if off <= 90.0 else 0.7 - 0.3 * (1.0 - (off - 90.0) / 90.0)
+        acc = power * 0.006 * rate
+        pvx += acc * math.cos(math.radians(body + th))
+        pvy += acc * math.sin(math.radians(body + th))
+    px, py = px + pvx, py + pvy
+    return px, py, pvx * 0.4, pvy * 0.4, body
+
+
 # (body, aim): every direction the goalie may face; left out are the three where the shot runs behind his
 # back (body 45/90 with aim -3.5, body -60 with aim 3.5), which no dash or turn-and-dash stops in 3 cycles
 SHOTS = [(b, a) for b in (0.0, 45.0, -60.0, 90.0, 135.0) for a in (-3.5, 2.5, 3.5)
@@ -610,17 +627,7 @@ def test_goalie_dashes_into_a_close_shot_and_catches_it(body: float, aim: float)
             assert math.hypot(bx - px, by - py) <= 0.3 + 0.085 + 0.7
             return
         assert name in ("dash", "turn"), cmds
-        if name == "turn":
-            body += args[0] / (1.0 + 5.0 * math.hypot(pvx, pvy))
-        else:
-            power, th = args
-            off = abs(th)
-            rate = 0.4 + 0.6 * (1.0 - off / 90.0) if off <= 90.0 else 0.7 - 0.3 * (1.0 - (off - 90.0) / 90.0)
-            acc = power * 0.006 * rate
-            pvx += acc * math.cos(math.radians(body + th))
-            pvy += acc * math.sin(math.radians(body + th))
-        px, py = px + pvx, py + pvy
-        pvx, pvy = pvx * 0.4, pvy * 0.4
+        px, py, pvx, pvy, body = _move(px, py, pvx, pvy, body, name, args)
         bx, by = bx + bvx, by + bvy
         bvx, bvy = bvx * 0.94, bvy * 0.94
         assert bx > -52.5, "the shot went in"
@@ -641,17 +648,7 @@ def test_goalie_follows_a_crossing_ball_facing_it() -> None:
         cmds = a.decide_view(view(x=px, y=py, vx=pvx, vy=pvy, body=body, ball=(bx, by), ball_vel=(0.0, bvy),
                                   opponents=(PlayerInfo(9, bx + 1.0, by),)))
         name, args = cmd_of(cmds)
-        if name == "turn":
-            body += args[0] / (1.0 + 5.0 * math.hypot(pvx, pvy))
-        elif name == "dash":
-            power, th = args
-            off = abs((th + 180.0) % 360.0 - 180.0)
-            rate = 0.4 + 0.6 * (1.0 - off / 90.0) if off <= 90.0 else 0.7 - 0.3 * (1.0 - (off - 90.0) / 90.0)
-            acc = power * 0.006 * rate
-            pvx += acc * math.cos(math.radians(body + th))
-            pvy += acc * math.sin(math.radians(body + th))
-        px, py = px + pvx, py + pvy
-        pvx, pvy = pvx * 0.4, pvy * 0.4
+        px, py, pvx, pvy, body = _move(px, py, pvx, pvy, body, name, args)
         by += bvy
         if cycle >= 3:
             face = abs((math.degrees(math.atan2(by - py, bx - px)) - body + 180.0) % 360.0 - 180.0)
