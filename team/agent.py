@@ -41,6 +41,9 @@ CIRCLE_CLEARANCE = 9.15 + 0.6  # m from (0,0) for the side that does not kick of
 SETPLAY_CLEARANCE = 9.15 + 0.6  # m from the ball at the other side's set plays
 FACE_TOLERANCE = 3.0  # deg: below this the body counts as facing the ball
 NECK_MIN, NECK_MAX = -89.9, 89.9  # inside the server limits of +-90 after rounding
+VIEW_HALF = {"narrow": 30.0, "normal": 60.0, "wide": 90.0}  # half view angle (deg), synch-see widths
+WATCH_MARGIN = 5.0  # deg kept inside the view cone's edge for the ball and a marker's man
+WATCH_BALL_DIST = 8.0  # m: nearer than this a marker only watches the ball
 MAX_NECK_MOMENT = 180.0
 GOALIE_X = (-52.0, -42.0)  # goalie stays in this band in front of its goal line ...
 GOALIE_Y = (-9.0, 9.0)  # ... and within the goal-area width (+ margin)
@@ -329,6 +332,7 @@ class Agent:
         self._intent: tuple[Action, int] | None = None  # multi-kick action and the cycle of its next kick
         self._holds = 0  # consecutive with-ball decisions that held the ball
         self._follow_until = -1  # after a dribble kick: run after the ball until this cycle
+        self._watch: tuple[float, float] | None = None  # this cycle's marked opponent (the neck looks too)
         self._kick_pred_age = 0
         self._cycle = 0
         self.last_action = ""  # short tag of the last decision (logs and tests)
@@ -386,10 +390,25 @@ class Agent:
             bx, by = v.ball[0] + v.ball_vel[0], v.ball[1] + v.ball_vel[1]
             ang = math.atan2(by - v.y - v.vy, bx - v.x - v.vx) * RAD
             want = clamp(normalize_angle(ang - body_after), NECK_MIN, NECK_MAX)
+            if self._watch is not None and math.hypot(bx - v.x, by - v.y) > WATCH_BALL_DIST:
+                want = self._watch_neck(v, body_after, want)
         delta = want - v.neck
         if abs(delta) < 1.0:
             return None
         return f"(turn_neck {_fmt(delta)})"
+
+    def _watch_neck(self, v: View, body_after: float, ball_neck: float) -> float:
+        """A marker's neck: the ball and his man in one look when both fit in the view cone, else each every
+        other cycle. Looking only at the ball, markers lost track of their men (at helios' goals the
+        shooter in our box had none of ours within 4-11 m)."""
+        assert self._watch is not None
+        wx, wy = self._watch
+        man = math.atan2(wy - v.y - v.vy, wx - v.x - v.vx) * RAD
+        man_neck = clamp(normalize_angle(man - body_after), NECK_MIN, NECK_MAX)
+        half = VIEW_HALF.get(v.view_width, 30.0) - WATCH_MARGIN
+        if abs(normalize_angle(man_neck - ball_neck)) <= 2.0 * half:
+            return clamp(ball_neck + normalize_angle(man_neck - ball_neck) / 2.0, NECK_MIN, NECK_MAX)
+        return man_neck if self._cycle % 2 else ball_neck
 
     def _view_cmd(self, v: View) -> str | None:
         """``(change_view W)`` when the wanted width differs: narrow near a known ball, normal otherwise."""
@@ -413,6 +432,7 @@ class Agent:
         """Pure decision on a View snapshot: [body command, optional (turn_neck A), optional change_view]."""
         self._p = v.params or self.body
         self._cycle += 1
+        self._watch = None
         v = self._with_own_kick(v)
         if self._catch_ban > 0:
             self._catch_ban -= 1
@@ -819,6 +839,9 @@ class Agent:
                 if self.row in marks:
                     tx, ty = marks[self.row]
                     tag = "mark"
+                    gx, gy = tx + 52.5, ty
+                    g = math.hypot(gx, gy) or 1.0
+                    self._watch = (tx + nb.MARK_DIST * gx / g, ty + nb.MARK_DIST * gy / g)  # the man himself
             if kind in ("setplay", "pause") and not ours:
                 tx, ty = sp.keep_clear(tx, ty, ball, base)
             if base not in ("goal_kick", "kick_in", "corner_kick") or not ours:

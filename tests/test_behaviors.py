@@ -657,3 +657,49 @@ def test_goalie_follows_a_crossing_ball_facing_it() -> None:
             worst_gap = max(worst_gap, math.hypot(gx - px, gy - py))
     assert worst_face < 45.0
     assert worst_gap < 1.5
+
+
+def _neck_dir(v: View, cmds: list[str]) -> float:
+    """Absolute head direction after the commands: body + its turn (doc: moment / (1 + 5 |v|)) + neck."""
+    body, neck = v.body, v.neck
+    for c in cmds:
+        if c.startswith("(turn "):
+            body += float(c[6:-1]) / (1.0 + 5.0 * math.hypot(v.vx, v.vy))
+        elif c.startswith("(turn_neck "):
+            neck += float(c[11:-1])
+    return body + neck
+
+
+def test_a_marker_watches_both_the_ball_and_his_man() -> None:
+    opp = PlayerInfo(9, -30.0, -12.0)
+    ball = (-10.0, 10.0)
+    for unum in range(2, 12):
+        hx, hy = HOME[unum - 1] + 0.5 * np.asarray(ball)
+        v = view(x=float(hx), y=float(hy), ball=ball, opponents=(opp, PlayerInfo(7, -10.5, 10.0)),
+                 teammates=(mate(8, -30.0, 25.0),))
+        a = agent(unum)
+        a.decide_view(v)
+        if a.last_action == "mark":
+            break
+    else:
+        raise AssertionError("nobody marks")
+    v = v._replace(body=100.0)  # facing between the ball (62 degrees) and his man (157 degrees)
+    to_ball = math.degrees(math.atan2(ball[1] - v.y, ball[0] - v.x))
+    to_man = math.degrees(math.atan2(opp.y - v.y, opp.x - v.x))
+    # far apart (more than the 60 degree narrow cone): one look at each, in turn
+    looks = []
+    for _ in range(2):
+        cmds = a.decide_view(v)
+        assert a.last_action == "mark"
+        looks.append(_neck_dir(v, cmds))
+    def gap(a: float, b: float) -> float:
+        return abs((a - b + 180.0) % 360.0 - 180.0)
+
+    assert gap(to_ball, to_man) > 60.0  # the case meant: farther apart than the narrow cone
+    assert min(gap(h, to_ball) for h in looks) < 25.0 and min(gap(h, to_man) for h in looks) < 25.0, looks
+    # with the ball near (within 8 m) he only watches the ball
+    near_ball = (v.x + 5.0, v.y + 2.0)
+    v2 = v._replace(ball=near_ball)
+    heads = [_neck_dir(v2, a.decide_view(v2)) for _ in range(2)]
+    to_near = math.degrees(math.atan2(near_ball[1] - v.y, near_ball[0] - v.x))
+    assert all(gap(h, to_near) < 25.0 for h in heads), (a.last_action, heads, to_near)
