@@ -56,14 +56,11 @@ class Style:
     shift: float = 1.0  # scale of the sideways shift towards the ball
     gap: float = 11.0  # defence-to-midfield distance when the ball is central
     goal_side: bool = True  # defenders stay goal-side of a ball in our half (not at our own restarts)
-    front: float = 0.0  # metres the forwards move up beyond the other lines (to the opponents' back line)
 
 
 STYLES = (
     Style("normal"),
-    # offense: the forwards on the opponents' back line (the agent caps them at the offside line), not
-    # 9 m short of it among their midfielders (with the ball at the centre: 12 against their line at 21)
-    Style("offense", push=4.0, width=1.06, shift=0.9, gap=12.0, front=8.0),
+    Style("offense", push=4.0, width=1.06, shift=0.9, gap=12.0),
     Style("defense", push=-8.0, width=0.9, shift=1.1, gap=9.0),
     # set-play situations (cf. helios-base's situation files, but from our own rule set): our restarts
     # spread out and push up to offer passes; theirs pack the lines behind the ball
@@ -104,7 +101,7 @@ def positions(bx: float, by: float, style: Style) -> list[tuple[float, float]]:
     if style.goal_side:
         dl = max(-47.0, min(dl, bx - 4.0))
     ml = max(clamp(0.7 * bx - 2.0 + style.push, -38.0, 36.0), dl + style.gap - 4.0 * defend)
-    fl = max(clamp(0.75 * bx + 8.0 + style.push + style.front, -14.0, 44.0), ml + 5.0)
+    fl = max(clamp(0.75 * bx + 8.0 + style.push, -14.0, 44.0), ml + 5.0)
     # narrower near either box, wider in attack; everybody slides towards the ball's side
     width = style.width * (0.85 + 0.15 * (bx + 52.5) / 105.0) * (1.0 - 0.3 * defend)
     out: list[tuple[float, float]] = []

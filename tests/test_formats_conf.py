@@ -83,19 +83,6 @@ def test_styles_differ_in_depth() -> None:
     assert depth["goal-kick-their"] < depth["defense"] and depth["goal-kick-our"] > depth["offense"]
 
 
-@pytest.mark.parametrize("ball", [(-8.0, 0.0), (0.0, 0.0), (8.0, 10.0), (16.0, 0.0), (16.0, -20.0)])
-def test_offense_forwards_stand_on_the_back_line_of_a_defending_copy_of_us(ball: tuple[float, float]) -> None:
-    """Our centre forward, when we have the ball in midfield, within 3 m of the deepest defender of a team
-    that defends with our own defense.yaml (mirrored: their frame is ours turned by 180 degrees); not 9 m
-    short of it among their midfielders, as before."""
-    from formations import load
-
-    ours = load(str(CONF / "offense.yaml")).positions(ball)
-    theirs = load(str(CONF / "defense.yaml")).positions((-ball[0], -ball[1]))
-    back_line = max(-theirs[u, 0] for u in range(1, 5))  # their defenders #2-#5, in our frame
-    assert ours[10, 0] >= back_line - 3.0, (ours[10], back_line)
-
-
 def test_before_kick_off_is_legal_for_both_kick_offs() -> None:
     f = io.load(CONF / "before-kick-off.yaml")
     assert f.method == "static" and f.n_samples == 1
