@@ -163,6 +163,7 @@ def generate(snap: Snapshot) -> list[Candidate]:
         for gy in SHOT_POINTS:
             n = len(out)
             _kick("shoot", snap, HALF_L, gy, BALL_SPEED_MAX, accel, 0, out)
+            # (two kicks are a second touch: not in our restarts, where dribbles are out for that reason)
             if may_dribble and (len(out) == n or out[-1].speed < SHOT_MULTI_BELOW):
                 dx, dy = HALF_L - bx, gy - by
                 d = math.hypot(dx, dy)

@@ -13,6 +13,7 @@ from typing import NamedTuple
 from team.geometry import RAD
 from team.tactics.candidates import Candidate, generate, set_piece_rules
 from team.tactics.evaluate import (
+    ASSUMED_GOALIE,
     HALF_L,
     NEVER,
     Evaluator,
@@ -153,7 +154,8 @@ def _reason(kind: str, o: Outcome) -> str:
     """Short human-readable account of an outcome (built only for returned actions)."""
     opp = f"opp {o.who_opp}@{o.t_opp:.1f}" if o.t_opp < NEVER else "no opp"
     if kind == "shoot":
-        blk = f"first blocker {o.who_opp}" if o.who_opp else "nobody can block"
+        blk = ("first blocker: the assumed goalie" if o.who_opp == ASSUMED_GOALIE
+               else f"first blocker {o.who_opp}" if o.who_opp else "nobody can block")
         return f"shot crosses the line in {o.cycle:.0f}, {blk}"
     if kind == "hold":
         return f"hold: nearest opp {o.who_opp} in {o.t_opp:.1f}"

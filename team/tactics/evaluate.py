@@ -28,6 +28,7 @@ NEVER = 10_000
 GOALIE_ZONE = 6.0  # m: an opponent this near their goal mouth may be their (unnamed) goalie
 VIRTUAL_GOALIE_DEPTH = 2.0  # m in front of their goal line: where an unseen goalie is assumed for shots
 VIRTUAL_GOALIE_CONF = 0.8
+ASSUMED_GOALIE = -1  # unum of that assumed goalie (reasons name him)
 
 # (player, ball_x, ball_y, ball_vx, ball_vy, horizon) -> first cycle (1..horizon) the player can reach the
 # ball, or None / a value > horizon when he cannot within the horizon.
@@ -147,7 +148,8 @@ class Evaluator:
         self.shot_opps = self.opps
         near_goal = HALF_L - GOALIE_ZONE
         if not any(o.goalie or (o.x > near_goal and abs(o.y) < GOALIE_ZONE) for o in snap.opponents):
-            keeper = PlayerInfo(0, HALF_L - VIRTUAL_GOALIE_DEPTH, 0.0, VIRTUAL_GOALIE_CONF, goalie=True)
+            keeper = PlayerInfo(ASSUMED_GOALIE, HALF_L - VIRTUAL_GOALIE_DEPTH, 0.0, VIRTUAL_GOALIE_CONF,
+                                goalie=True)
             self.shot_opps = [*self.opps, make_reacher(keeper, snap.params_of(-1), True, opp_delay)]
         self.mates = [make_reacher(t, snap.params_of(t.ptype), False) for t in snap.teammates]
 
