@@ -55,16 +55,11 @@ def choose(snap: Snapshot, allow_hold: bool = True) -> Action:
     return decide_with_ball(snap, skill_intercept(snap), allow_hold)
 
 
-def kick_for(action: Action, x: float, y: float, vx: float, vy: float, body: float, ball: tuple[float, float],
-             ball_vel: tuple[float, float], params: Any, single: bool) -> str:
-    """This cycle's command carrying out ``action`` (a kick; for a hold: stop the ball or face their goal)."""
-    return kick_step(action, x, y, vx, vy, body, ball, ball_vel, params, single)[0]
-
-
 def kick_step(action: Action, x: float, y: float, vx: float, vy: float, body: float,
               ball: tuple[float, float], ball_vel: tuple[float, float], params: Any,
               single: bool) -> tuple[str, int]:
-    """(command, kicks the plan needs from now on, this one included) for ``action``; 0 kicks for a turn.
+    """This cycle's command carrying out ``action`` (a kick; for a hold: stop the ball or face their goal) and
+    the kicks the plan needs from now on, this one included (0 for a turn).
 
     A plan of more than one kick is an intention: the caller keeps the action for the next kicks instead of
     deciding anew (a new decision half way round the body undoes the first kick)."""
