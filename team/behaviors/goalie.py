@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import math
 
-from team.body import DEFAULT_BODY, BodyParams, dash_accel, turn_actual, turn_moment_for
+from team.body import DEFAULT_BODY, BodyParams, step_dash, turn_actual, turn_moment_for
 from team.geometry import RAD, normalize_angle
 
 GOAL_X = -52.5
@@ -65,16 +65,9 @@ def catch_dir(x: float, y: float, body: float, ball: tuple[float, float]) -> flo
 
 def _dash_run(x: float, y: float, vx: float, vy: float, body: float, theta: float, k: int, effort: float,
               p: BodyParams) -> tuple[float, float]:
-    """Position after k full dashes in direction theta (relative to body): v += a; pos += v; v *= decay."""
-    acc = dash_accel(p.max_dash_power, theta, effort, p)
-    ux, uy = math.cos(math.radians(body + theta)), math.sin(math.radians(body + theta))
+    """Position after k full dashes in direction theta (relative to body), by the body model's step."""
     for _ in range(k):
-        vx, vy = vx + acc * ux, vy + acc * uy
-        sp = math.hypot(vx, vy)
-        if sp > p.player_speed_max:
-            vx, vy = vx * p.player_speed_max / sp, vy * p.player_speed_max / sp
-        x, y = x + vx, y + vy
-        vx, vy = vx * p.player_decay, vy * p.player_decay
+        x, y, vx, vy = step_dash(x, y, vx, vy, body, p.max_dash_power, theta, effort, p)
     return x, y
 
 
