@@ -835,13 +835,10 @@ class Agent:
             tx, ty = kick_off_spot(tx, ty, bool(ours))
         else:
             if not our_ball and self.row in self.marker_rows and bp[0] < MARK_X:
-                marks = nb.assign_marks(targets, self.marker_rows, v.opponents, bp)
+                marks = nb.mark_assignments(targets, self.marker_rows, v.opponents, bp)
                 if self.row in marks:
-                    tx, ty = marks[self.row]
+                    (tx, ty), self._watch = marks[self.row]  # the neck watches the man himself too
                     tag = "mark"
-                    gx, gy = tx + 52.5, ty
-                    g = math.hypot(gx, gy) or 1.0
-                    self._watch = (tx + nb.MARK_DIST * gx / g, ty + nb.MARK_DIST * gy / g)  # the man himself
             if kind in ("setplay", "pause") and not ours:
                 tx, ty = sp.keep_clear(tx, ty, ball, base)
             if base not in ("goal_kick", "kick_in", "corner_kick") or not ours:

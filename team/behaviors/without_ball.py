@@ -132,7 +132,14 @@ def offside_cap(tx: float, ty: float, opps: Sequence[Any], ball_x: float) -> tup
 
 def assign_marks(targets: Sequence[tuple[float, float]], markers: Sequence[int], opps: Sequence[Any],
                  ball: tuple[float, float]) -> dict[int, tuple[float, float]]:
-    """Marking by danger: the opponents nearest our goal (team.tactics.mark.danger, field players known
+    """Marker row -> the point goal-side of his man (see mark_assignments)."""
+    return {r: pt for r, (pt, _man) in mark_assignments(targets, markers, opps, ball).items()}
+
+
+def mark_assignments(targets: Sequence[tuple[float, float]], markers: Sequence[int], opps: Sequence[Any],
+                     ball: tuple[float, float]) -> dict[int, tuple[tuple[float, float], tuple[float, float]]]:
+    """Marker row -> (point goal-side of his man, the man's position). Marking by danger: the opponents
+    nearest our goal (team.tactics.mark.danger, field players known
     well enough, not far beyond the ball) are taken in order, each by the free marker whose formation
     target is nearest him (within MARK_RADIUS), who goes goal-side of him. The opponent on the ball is left
     to the chaser and the pressers: marking him too drew our centre backs out to the wing while helios
@@ -147,7 +154,7 @@ def assign_marks(targets: Sequence[tuple[float, float]], markers: Sequence[int],
         key=lambda o: -danger(o.x, o.y, ball[0], ball[1]),
     )
     free = list(markers)
-    out: dict[int, tuple[float, float]] = {}
+    out: dict[int, tuple[tuple[float, float], tuple[float, float]]] = {}
     for o in ranked:
         if not free:
             break
@@ -156,7 +163,7 @@ def assign_marks(targets: Sequence[tuple[float, float]], markers: Sequence[int],
         if math.hypot(tx - o.x, ty - o.y) > MARK_RADIUS:
             continue
         free.remove(best)
-        out[best] = mark_point(o.x, o.y, MARK_DIST)
+        out[best] = (mark_point(o.x, o.y, MARK_DIST), (o.x, o.y))
     return out
 
 
