@@ -562,7 +562,7 @@ def _in_catch_rect(px: float, py: float, body: float, d: float, bx: float, by: f
     rx, ry = bx - px, by - py
     along = rx * math.cos(a) + ry * math.sin(a)
     lateral = -rx * math.sin(a) + ry * math.cos(a)
-    return -1e-9 <= along <= 1.2 - safety + 1e-9 and abs(lateral) <= 0.5 - safety + 1e-9
+    return safety - 1e-9 <= along <= 1.2 - safety + 1e-9 and abs(lateral) <= 0.5 - safety + 1e-9
 
 
 @settings(max_examples=300, deadline=None)

@@ -17,7 +17,7 @@ AREA_X = -52.5 + 16.5
 AREA_Y = 20.16
 CATCH_LEN = 1.2
 CATCH_HALF_W = 0.5
-CATCH_SAFETY = 0.04  # m kept inside the catch rectangle (noise; a missed catch costs only the ban)
+CATCH_SAFETY = 0.04  # m kept inside the catch rectangle, its shoulder-line edge too (noise; a miss costs the ban)
 CATCH_BAN = 5
 GUARD_REACH = 2.4  # m the goalie covers before a shot from close range arrives (catch 1.2 + 2 cycles' run)
 MIN_DEPTH = 1.0  # m in front of the goal line at least ...
@@ -57,7 +57,7 @@ def catch_dir(x: float, y: float, body: float, ball: tuple[float, float]) -> flo
         # the ball in the rectangle's frame for this direction
         a = math.radians(rel - cand)
         along, lateral = d * math.cos(a), d * math.sin(a)
-        inside = 0.0 <= along <= along_max + 1e-9 and abs(lateral) <= half_w + 1e-9
+        inside = CATCH_SAFETY <= along <= along_max + 1e-9 and abs(lateral) <= half_w + 1e-9
         if inside and (best is None or abs(cand) < abs(best)):
             best = cand
     return best
