@@ -21,7 +21,9 @@ CATCH_SAFETY = 0.04  # m kept inside the catch rectangle, its shoulder-line edge
 CATCH_BAN = 5
 GUARD_REACH = 2.4  # m the goalie covers before a shot from close range arrives (catch 1.2 + 2 cycles' run)
 MIN_DEPTH = 1.0  # m in front of the goal line at least ...
-MAX_OUT = 5.0  # ... and at most, so that a dribbler cannot walk round him
+MAX_OUT = 5.0  # ... and at most, so that a dribbler cannot walk round him (ball far away) ...
+NEAR_OUT = 1.5  # ... and at most this when a shot can come (ball within NEAR_BALL_DIST of the goal)
+NEAR_BALL_DIST = 20.0  # m from the goal centre; the limit grows linearly to MAX_OUT over the next 10 m
 BALL_DECAY = 0.94
 SHOT_MARGIN = 0.5  # m outside a post that still counts as on target (noise)
 BLOCK_REACH = 0.95  # m: a ball this near (inside the kickable area) can be kicked away if not caught
@@ -120,10 +122,20 @@ def guard_step(x: float, y: float, vx: float, vy: float, body: float, target: tu
     return f"(dash {max(power, 0.0):.4g} {round(theta):d})"
 
 
+def max_out(ball: tuple[float, float]) -> float:
+    """How far (along x) in front of the goal line the goalie may stand: NEAR_OUT when a shot can come.
+    Replaying helios' 65 goals of ten halves (block_dash from the goalie's state at the kick) and a grid of
+    shots detected one cycle late: 1.5 m out the goalie stops 75 % of the shots at our box (2 cycles late:
+    61 %) against 68 % (46 %) at the old 5 m; out there the ball is on him before he has moved."""
+    dist = math.hypot(ball[0] - GOAL_X, ball[1])
+    w = min(max((dist - NEAR_BALL_DIST) / 10.0, 0.0), 1.0)
+    return NEAR_OUT + (MAX_OUT - NEAR_OUT) * w
+
+
 def guard_point(ball: tuple[float, float], reach: float = GUARD_REACH) -> tuple[float, float]:
     """Where the goalie waits: on the bisector of the angle the goal mouth makes at the ball, as near the ball
-    as it takes to have both shot lines (ball -> post) within ``reach``, but between MIN_DEPTH and MAX_OUT
-    in front of the goal line. Shots from 6-8 m beside the goal went in past a goalie
+    as it takes to have both shot lines (ball -> post) within ``reach``, but between MIN_DEPTH and
+    ``max_out(ball)`` in front of the goal line. Shots from 6-8 m beside the goal went in past a goalie
     who stood 2 m out near the near post (6 m from the far-post line). Depths are along x."""
     bx, by = ball
     if bx < GOAL_X + MIN_DEPTH + 0.5:  # on (or behind) our goal line: guard the near post
@@ -134,7 +146,7 @@ def guard_point(ball: tuple[float, float], reach: float = GUARD_REACH) -> tuple[
     mid = a_bot + spread / 2.0
     cx, cy = math.cos(mid), math.sin(mid)  # unit vector ball -> goal along the bisector (cx < 0)
     nearest = (bx - GOAL_X - MIN_DEPTH) / -cx  # distance along the bisector to x = GOAL_X + MIN_DEPTH
-    farthest = (bx - GOAL_X - MAX_OUT) / -cx  # ... and to x = GOAL_X + MAX_OUT
+    farthest = (bx - GOAL_X - max_out(ball)) / -cx  # ... and to the largest depth
     half = abs(spread) / 2.0
     d = reach / math.sin(half) if half > 1e-6 else nearest
     d = max(farthest, min(d, nearest))
