@@ -86,6 +86,7 @@ PRESS_DIST = 1.2  # m goal-side of the ball
 PRESS_RADIUS = 12.0  # m: only players this near the ball press
 PRESS_GOAL_SIDE = 0.5  # m: ... and only those at least this much nearer our goal line than the ball
 MARK_X = 20.0  # markers mark while the ball is behind this x
+DEEP_MARK_X = -20.0  # ball behind this x: the midfielders mark too (helios' shooters in our box were free)
 
 _MOVE_MODES = ("before_kick_off", "goal_")
 _SETPLAYS = ("free_kick_", "kick_in_", "corner_kick_", "goal_kick_", "indirect_free_kick_")
@@ -315,6 +316,8 @@ class Agent:
         field = [(math.hypot(float(p[0]), float(p[1])), i + 1) for i, p in enumerate(spots) if i != 0]
         self.kick_off_taker = min(field)[1]
         self.marker_rows = tuple(i for i, p in enumerate(spots) if i != 0 and float(p[0]) < MARKER_ROLE_X)
+        mids = {i for i, r in enumerate(getattr(kick_off, "roles", ())) if i != 0 and r.type == "MF"}
+        self.deep_marker_rows = tuple(sorted(set(self.marker_rows) | mids))
         self._cache_key: tuple[int, float, float] | None = None
         self._cache_target = (0.0, 0.0)
         self._cache_all: Any = None
@@ -834,8 +837,9 @@ class Agent:
         if kind == "kick_off":
             tx, ty = kick_off_spot(tx, ty, bool(ours))
         else:
-            if not our_ball and self.row in self.marker_rows and bp[0] < MARK_X:
-                marks = nb.mark_assignments(targets, self.marker_rows, v.opponents, bp)
+            rows = self.deep_marker_rows if bp[0] < DEEP_MARK_X else self.marker_rows
+            if not our_ball and self.row in rows and bp[0] < MARK_X:
+                marks = nb.mark_assignments(targets, rows, v.opponents, bp)
                 if self.row in marks:
                     (tx, ty), self._watch = marks[self.row]  # the neck watches the man himself too
                     tag = "mark"

@@ -466,25 +466,59 @@ def test_a_defender_in_front_of_his_spot_runs_back_at_full_power() -> None:
     assert a.last_action == "formation" and name == "dash" and args[0] == pytest.approx(100.0)
 
 
-def test_guard_point_is_on_the_bisector_and_covers_close_shots() -> None:
+def test_guard_point_is_on_the_bisector_and_near_the_line_when_a_shot_can_come() -> None:
     """Independent geometry: the guard point sees both posts at equal angles from the ball (bisector), stays
-    1..5 m in front of the goal line and between the posts; for a close ball both shot lines (ball -> post)
-    pass within the guard reach of it."""
-    def line_dist(px: float, py: float, ax: float, ay: float, bx: float, by: float) -> float:
-        return abs((bx - ax) * (ay - py) - (ax - px) * (by - ay)) / math.hypot(bx - ax, by - ay)
-
+    between the posts, 1..1.5 m in front of the goal line while the ball is within 20 m of the goal and at
+    most 5 m out beyond."""
     for ball in ((-46.0, 8.0), (-40.0, 0.0), (-44.0, -12.0), (-30.0, 20.0), (0.0, 0.0), (-47.0, 3.0)):
         gx, gy = gk.guard_point(ball)
-        assert -51.5 - 1e-9 <= gx <= -47.5 + 1e-9 and abs(gy) <= 7.01 + 1e-9, (ball, gx, gy)
+        near = math.hypot(ball[0] + 52.5, ball[1]) <= gk.NEAR_BALL_DIST
+        assert -51.5 - 1e-9 <= gx <= (-51.0 if near else -47.5) + 1e-9 and abs(gy) <= 7.01 + 1e-9, (ball, gx, gy)
         to_g = math.atan2(gy - ball[1], gx - ball[0])
         a_top = math.atan2(7.01 - ball[1], -52.5 - ball[0])
         a_bot = math.atan2(-7.01 - ball[1], -52.5 - ball[0])
         def gap(a: float, b: float) -> float:
             return abs((a - b + math.pi) % (2.0 * math.pi) - math.pi)
         assert abs(gap(to_g, a_top) - gap(to_g, a_bot)) < 1e-6, ball
-        if math.hypot(ball[0] + 52.5, ball[1]) < 12.0:
-            for post in (7.01, -7.01):
-                assert line_dist(gx, gy, ball[0], ball[1], -52.5, post) <= gk.GUARD_REACH + 1e-6, (ball, post)
+
+
+def _stopped_share(points: list[tuple[float, float]], balls: list[tuple[float, float]], late: int) -> float:
+    """Share of shots (2.4 and 3.0 m/cycle, every 0.5 m across the mouth) the goalie at rest at points[i],
+    facing balls[i], stops by block_dash when he sees the shot ``late`` cycles after the kick."""
+    ok = n = 0
+    for (gx, gy), (bx, by) in zip(points, balls):
+        body = math.degrees(math.atan2(by - gy, bx - gx))
+        for speed in (2.4, 3.0):
+            for k in range(-13, 14):
+                dx, dy = -52.5 - bx, 0.5 * k - by
+                d = math.hypot(dx, dy)
+                path = gk.shot_path((bx, by), (speed * dx / d, speed * dy / d))
+                if not path:
+                    continue
+                n += 1
+                ok += len(path) > late and gk.block_dash(gx, gy, 0.0, 0.0, body, path[late:]) is not None
+    return ok / n
+
+
+def test_guard_points_stop_more_shots_than_standing_further_out() -> None:
+    """Shots from in and around our box (detected 0, 1 or 2 cycles late): the goalie at his guard points
+    stops clearly more when he sees them late (0.77 and 0.63 of them against 0.74-0.61 and 0.55-0.43), and at
+    most 5 % fewer when he sees them at once, than on the same bisectors 3, 4 or 5 m out."""
+    balls = [(x, y) for x in (-46.0, -43.0, -40.0, -37.0, -34.0) for y in (-12.0, -6.0, 0.0, 6.0, 12.0)]
+
+    def out(ball: tuple[float, float], depth: float) -> tuple[float, float]:
+        a_top = math.atan2(7.01 - ball[1], -52.5 - ball[0])
+        a_bot = math.atan2(-7.01 - ball[1], -52.5 - ball[0])
+        mid = 0.5 * (a_top + a_bot)
+        t = (ball[0] + 52.5 - depth) / -math.cos(mid)
+        return (ball[0] + t * math.cos(mid), ball[1] + t * math.sin(mid))
+
+    guard = [gk.guard_point(b) for b in balls]
+    for late, lead in ((0, -0.05), (1, 0.03), (2, 0.08)):
+        mine = _stopped_share(guard, balls, late)
+        for depth in (3.0, 4.0, 5.0):
+            other = _stopped_share([out(b, depth) for b in balls], balls, late)
+            assert mine >= other + lead, (late, depth, mine, other)
 
 
 def test_goalie_gets_to_a_shot_on_target_before_it_crosses_the_line() -> None:
@@ -523,6 +557,34 @@ def test_only_goal_side_players_press_their_ball() -> None:
     assert behind.last_action == "press"
     px, _ = behind.last_target
     assert px < ball[0]  # the press point is goal-side of the ball
+
+
+def test_midfielders_mark_too_when_the_ball_is_deep_in_our_half() -> None:
+    """A formation whose roles name unum 9 a midfielder: with the ball behind DEEP_MARK_X he marks the man
+    that the defenders (kick-off spot behind -15) leave free; with the ball further up he keeps formation."""
+    from formations import Role
+
+    class WithRoles(Linear):
+        roles = tuple(Role(u, "r", "MF" if u == 9 else "DF" if u < 9 else "FW", "C", 0) for u in range(1, 12))
+
+    def run(ball: tuple[float, float]) -> list[int]:
+        # eight dangerous opponents round our box (more than the seven defenders), one on the ball, two more
+        # in front of the box
+        opps = tuple(PlayerInfo(20 + i, -44.0 + 2.0 * (i % 4), -12.0 + 8.0 * (i // 4) + (i % 4)) for i in range(8))
+        opps += (PlayerInfo(9, ball[0] + 0.5, ball[1]), PlayerInfo(10, -28.0, 12.0), PlayerInfo(11, -20.0, -6.0))
+        marking = []
+        for unum in range(2, 12):
+            a = Agent({"before_kick_off": WithRoles(0.0), "normal": WithRoles()}, unum=unum, positioning_only=False)
+            hx, hy = HOME[unum - 1] + 0.5 * np.asarray(ball)
+            mates = tuple(mate(u, *(HOME[u - 1] + 0.5 * np.asarray(ball))) for u in range(1, 12) if u != unum)
+            a.decide_view(view(x=float(hx), y=float(hy), ball=ball, opponents=opps, teammates=mates))
+            if a.last_action == "mark":
+                marking.append(unum)
+        return marking
+
+    deep = run((-30.0, 0.0))
+    assert 9 in deep and all(u <= 9 for u in deep), deep  # (forwards 10, 11 never mark)
+    assert 9 not in run((-15.0, 0.0))
 
 
 def test_the_opponent_on_the_ball_is_left_to_the_chaser_and_the_man_in_the_box_is_marked() -> None:
