@@ -473,7 +473,8 @@ def test_guard_point_is_on_the_bisector_and_near_the_line_when_a_shot_can_come()
     for ball in ((-46.0, 8.0), (-40.0, 0.0), (-44.0, -12.0), (-30.0, 20.0), (0.0, 0.0), (-47.0, 3.0)):
         gx, gy = gk.guard_point(ball)
         near = math.hypot(ball[0] + 52.5, ball[1]) <= gk.NEAR_BALL_DIST
-        assert -51.5 - 1e-9 <= gx <= (-51.0 if near else -47.5) + 1e-9 and abs(gy) <= 7.01 + 1e-9, (ball, gx, gy)
+        assert -51.5 - 1e-9 <= gx <= (-51.0 if near else -47.5) + 1e-9, (ball, gx)
+        assert abs(gy) <= 7.01 + 1e-9, (ball, gy)
         to_g = math.atan2(gy - ball[1], gx - ball[0])
         a_top = math.atan2(7.01 - ball[1], -52.5 - ball[0])
         a_bot = math.atan2(-7.01 - ball[1], -52.5 - ball[0])
@@ -482,12 +483,16 @@ def test_guard_point_is_on_the_bisector_and_near_the_line_when_a_shot_can_come()
         assert abs(gap(to_g, a_top) - gap(to_g, a_bot)) < 1e-6, ball
 
 
-def _stopped_share(points: list[tuple[float, float]], balls: list[tuple[float, float]], late: int) -> float:
+def _stopped_share(points: list[tuple[float, float]], balls: list[tuple[float, float]], late: int,
+                   turned: bool = False) -> float:
     """Share of shots (2.4 and 3.0 m/cycle, every 0.5 m across the mouth) the goalie at rest at points[i],
-    facing balls[i], stops by block_dash when he sees the shot ``late`` cycles after the kick."""
+    facing balls[i] (``turned``: in his guard_body direction), stops by block_dash when he sees the shot
+    ``late`` cycles after the kick."""
     ok = n = 0
-    for (gx, gy), (bx, by) in zip(points, balls):
+    for (gx, gy), (bx, by) in zip(points, balls, strict=True):
         body = math.degrees(math.atan2(by - gy, bx - gx))
+        if turned:
+            body = gk.guard_body(gx, gy, body, (bx, by))
         for speed in (2.4, 3.0):
             for k in range(-13, 14):
                 dx, dy = -52.5 - bx, 0.5 * k - by
@@ -519,6 +524,21 @@ def test_guard_points_stop_more_shots_than_standing_further_out() -> None:
         for depth in (3.0, 4.0, 5.0):
             other = _stopped_share([out(b, depth) for b in balls], balls, late)
             assert mine >= other + lead, (late, depth, mine, other)
+
+
+def test_guard_body_points_towards_the_far_post_and_stops_more_shots_than_facing_the_ball() -> None:
+    def off(x: float, y: float, body: float, ball: tuple[float, float]) -> float:
+        to_ball = math.degrees(math.atan2(ball[1] - y, ball[0] - x))
+        return (gk.guard_body(x, y, body, ball) - to_ball + 180.0) % 360.0 - 180.0
+
+    assert off(-51.0, 3.0, 0.0, (-40.0, 10.0)) == pytest.approx(-75.0)  # ball at +y: body turned to -y
+    assert off(-51.0, -3.0, 0.0, (-40.0, -10.0)) == pytest.approx(75.0)
+    assert off(-51.0, 0.0, 80.0, (-40.0, 1.0)) == pytest.approx(75.0)  # near the centre line: keeps his side
+    assert off(-51.0, 0.0, -80.0, (-40.0, 1.0)) == pytest.approx(-75.0)
+    balls = [(x, y) for x in (-46.0, -42.0, -38.0, -34.0) for y in (-12.0, -6.0, 6.0, 12.0)]
+    guard = [gk.guard_point(b) for b in balls]
+    for late in (0, 1, 2):
+        assert _stopped_share(guard, balls, late, turned=True) >= _stopped_share(guard, balls, late) + 0.02
 
 
 def test_goalie_gets_to_a_shot_on_target_before_it_crosses_the_line() -> None:
@@ -570,11 +590,14 @@ def test_midfielders_mark_too_when_the_ball_is_deep_in_our_half() -> None:
     def run(ball: tuple[float, float]) -> list[int]:
         # eight dangerous opponents round our box (more than the seven defenders), one on the ball, two more
         # in front of the box
-        opps = tuple(PlayerInfo(20 + i, -44.0 + 2.0 * (i % 4), -12.0 + 8.0 * (i // 4) + (i % 4)) for i in range(8))
-        opps += (PlayerInfo(9, ball[0] + 0.5, ball[1]), PlayerInfo(10, -28.0, 12.0), PlayerInfo(11, -20.0, -6.0))
+        opps = tuple(PlayerInfo(20 + i, -44.0 + 2.0 * (i % 4), -12.0 + 8.0 * (i // 4) + (i % 4))
+                     for i in range(8))
+        opps += (PlayerInfo(9, ball[0] + 0.5, ball[1]), PlayerInfo(10, -28.0, 12.0),
+                 PlayerInfo(11, -20.0, -6.0))
         marking = []
         for unum in range(2, 12):
-            a = Agent({"before_kick_off": WithRoles(0.0), "normal": WithRoles()}, unum=unum, positioning_only=False)
+            forms = {"before_kick_off": WithRoles(0.0), "normal": WithRoles()}
+            a = Agent(forms, unum=unum, positioning_only=False)
             hx, hy = HOME[unum - 1] + 0.5 * np.asarray(ball)
             mates = tuple(mate(u, *(HOME[u - 1] + 0.5 * np.asarray(ball))) for u in range(1, 12) if u != unum)
             a.decide_view(view(x=float(hx), y=float(hy), ball=ball, opponents=opps, teammates=mates))
@@ -696,16 +719,17 @@ def test_goalie_dashes_into_a_close_shot_and_catches_it(body: float, aim: float)
     raise AssertionError("no catch")
 
 
-def test_goalie_follows_a_crossing_ball_facing_it() -> None:
+def test_goalie_follows_a_crossing_ball_in_his_guard_body_direction() -> None:
     """Closed loop, doc physics (dash with the v19 direction rates, turn / (1 + 5 |v|), decay 0.4): the ball
-    rolls across in front of our box; the goalie keeps near his guard point and keeps facing the ball (the
-    old goalie walked along his line body first, 70-110 degrees off the ball when shots came)."""
+    rolls across in front of our box; the goalie keeps near his guard point and his body 30-120 degrees off
+    the ball (he waits 75 degrees off it), so that the ball never leaves the reach of his neck (90) and narrow
+    view (30)."""
     a = agent(1, goalie=True)
     bx, by, bvy = -38.0, -14.0, 1.0
     px, py = gk.guard_point((bx, by))
     pvx = pvy = 0.0
-    body = math.degrees(math.atan2(by - py, bx - px))
-    worst_face, worst_gap = 0.0, 0.0
+    body = math.degrees(math.atan2(by - py, bx - px)) + 75.0  # the ball at y < 0: the far post is at +y
+    worst_face = worst_gap = worst_ball = 0.0
     for cycle in range(40):
         cmds = a.decide_view(view(x=px, y=py, vx=pvx, vy=pvy, body=body, ball=(bx, by), ball_vel=(0.0, bvy),
                                   opponents=(PlayerInfo(9, bx + 1.0, by),)))
@@ -713,11 +737,14 @@ def test_goalie_follows_a_crossing_ball_facing_it() -> None:
         px, py, pvx, pvy, body = _move(px, py, pvx, pvy, body, name, args)
         by += bvy
         if cycle >= 3:
-            face = abs((math.degrees(math.atan2(by - py, bx - px)) - body + 180.0) % 360.0 - 180.0)
+            to_ball = math.degrees(math.atan2(by - py, bx - px))
+            rel = abs((to_ball - body + 180.0) % 360.0 - 180.0)
+            face = abs(rel - 75.0)
+            worst_ball = max(worst_ball, rel)
             gx, gy = gk.guard_point((bx, by))
             worst_face = max(worst_face, face)
             worst_gap = max(worst_gap, math.hypot(gx - px, gy - py))
-    assert worst_face < 45.0
+    assert worst_face < 45.0 and worst_ball < 120.0
     assert worst_gap < 1.5
 
 

@@ -17,7 +17,7 @@ AREA_X = -52.5 + 16.5
 AREA_Y = 20.16
 CATCH_LEN = 1.2
 CATCH_HALF_W = 0.5
-CATCH_SAFETY = 0.04  # m kept inside the catch rectangle, its shoulder-line edge too (noise; a miss costs the ban)
+CATCH_SAFETY = 0.04  # m kept inside the catch rectangle, near edge too (noise; a miss costs only the ban)
 CATCH_BAN = 5
 GUARD_REACH = 2.4  # m the goalie covers before a shot from close range arrives (catch 1.2 + 2 cycles' run)
 MIN_DEPTH = 1.0  # m in front of the goal line at least ...
@@ -29,7 +29,9 @@ SHOT_MARGIN = 0.5  # m outside a post that still counts as on target (noise)
 BLOCK_REACH = 0.95  # m: a ball this near (inside the kickable area) can be kicked away if not caught
 GUARD_TOLERANCE = 0.5  # m: at his guard point the goalie only turns to face the ball
 SIDESTEP_MAX = 4.0  # m: nearer guard points are reached stepping sideways/back, facing the ball
-FACE_SLACK = 40.0  # deg: more off the ball than this, the goalie turns to face it ...
+GUARD_TURN = 75.0  # deg off the ball (towards the far post) that the waiting goalie's body points
+GUARD_KEEP_Y = 4.0  # m: a ball this near the centre line keeps the goalie's current side
+FACE_SLACK = 40.0  # deg: more off his guard body direction than this, the goalie turns to it ...
 TURN_BALL_DIST = 15.0  # ... when the ball is farther than this (no shot can come in the cycle he turns)
 BLOCK_SPEED = 0.8  # m a cycle the goalie covers on the way to a shot's path (accelerating from rest)
 
@@ -101,23 +103,35 @@ def block_dash(x: float, y: float, vx: float, vy: float, body: float, path: list
     return None
 
 
+def guard_body(x: float, y: float, body: float, ball: tuple[float, float]) -> float:
+    """The body direction the goalie waits in: GUARD_TURN off the ball towards the far post, so that dashes
+    along the goal mouth run at full (forward) or back-dash rate instead of the side rate. Shots from our box
+    (block_dash, doc physics, seen one cycle late) are stopped 0.82 of the time so against 0.78 facing the
+    ball. A ball level with the goal centre keeps the side nearer the current body."""
+    ang = math.atan2(ball[1] - y, ball[0] - x) * RAD
+    if abs(ball[1]) > GUARD_KEEP_Y:
+        return normalize_angle(ang - math.copysign(GUARD_TURN, ball[1]))
+    a, b = normalize_angle(ang - GUARD_TURN), normalize_angle(ang + GUARD_TURN)
+    return a if abs(normalize_angle(a - body)) <= abs(normalize_angle(b - body)) else b
+
+
 def guard_step(x: float, y: float, vx: float, vy: float, body: float, target: tuple[float, float],
                ball: tuple[float, float], power: float, tolerance: float = GUARD_TOLERANCE) -> str | None:
-    """The goalie's move to a near guard point without turning away from the ball: a side/back step by an
-    omni-directional dash while he faces the ball, a turn to face it when he is at his point (or the ball
-    is far enough away to spare the cycle). None when the point is far: run there (turn, dash) instead.
+    """The goalie's move to a near guard point keeping his guard body direction (guard_body): a step by an
+    omni-directional dash, a turn to that direction when he is at his point (or the ball is far enough away
+    to spare the cycle). None when the point is far: run there (turn, dash) instead.
     At helios' goals our goalie's body pointed 70-110 degrees off the ball when the shot came (he had
-    walked along his line body first) and he turned while it went by."""
+    walked along his line body first, towards the shot) and he turned while it went by."""
     tx, ty = target
     gap = math.hypot(tx - (x + vx), ty - (y + vy))
     if gap > SIDESTEP_MAX:
         return None
-    to_ball = normalize_angle(math.atan2(ball[1] - y, ball[0] - x) * RAD - body)
+    err = normalize_angle(guard_body(x, y, body, ball) - body)
     far_ball = math.hypot(ball[0] - x, ball[1] - y) > TURN_BALL_DIST
-    if gap <= tolerance or (abs(to_ball) > FACE_SLACK and far_ball):
-        if abs(to_ball) < 3.0:
+    if gap <= tolerance or (abs(err) > FACE_SLACK and far_ball):
+        if abs(err) < 3.0:
             return "(turn 0)"
-        return f"(turn {turn_moment_for(to_ball, math.hypot(vx, vy)):.4g})"
+        return f"(turn {turn_moment_for(err, math.hypot(vx, vy)):.4g})"
     theta = normalize_angle(math.atan2(ty - (y + vy), tx - (x + vx)) * RAD - body)
     return f"(dash {max(power, 0.0):.4g} {round(theta):d})"
 
