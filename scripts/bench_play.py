@@ -47,6 +47,7 @@ class Half:
     slowest: int = 0  # cycles of our slowest set play until the next mode
     exceptions: int = 0
     shots: int = 0
+    their_shots: int = 0
     passes: int = 0
     notes: list[str] = field(default_factory=list)
 
@@ -150,7 +151,7 @@ def play_half(cycles: int, log_dir: Path, opponent: str) -> Half:
         h.outside_max = max(out)
         try:
             st = match_stats(result.rcg, result.rcl, strict=False)
-            h.shots, h.passes = st.left.shots, st.left.passes
+            h.shots, h.their_shots, h.passes = st.left.shots, st.right.shots, st.left.passes
         except (ValueError, OSError) as exc:  # the stats are extras; the bench figures stand without them
             h.notes.append(f"stats: {exc}")
     if result.rcl is not None:
@@ -186,7 +187,8 @@ def main(argv: list[str] | None = None) -> int:
                 print(f"bench_play: half {i + 1}: {exc}", file=sys.stderr)
                 return 2
             halves.append(h)
-            print(f"half {i + 1}: {h.ours}-{h.theirs}  shots {h.shots} passes {h.passes}  field run min/mean "
+            print(f"half {i + 1}: {h.ours}-{h.theirs}  shots {h.shots}-{h.their_shots} passes {h.passes}  "
+                  f"field run min/mean "
                   f"{h.run_min:.0f}/{h.run_mean:.0f} m, goalie {h.run_goalie:.0f} m  "
                   f"outside max {h.outside_max} cycles  set plays "
                   f"{h.setplays} (drop_ball {h.stalled}, slowest {h.slowest} cycles)  "
@@ -197,6 +199,10 @@ def main(argv: list[str] | None = None) -> int:
     print(f"opponent: {args.opponent}, {n} half/halves of {args.cycles} cycles (synch)")
     print(f"goals per half (scaled to 3000 cycles): scored {sum(h.ours for h in halves) / n * scale:.2f}, "
           f"conceded {sum(h.theirs for h in halves) / n * scale:.2f}")
+    shots, their_shots = sum(h.shots for h in halves), sum(h.their_shots for h in halves)
+    print(f"shots per half: ours {shots / n * scale:.1f}, theirs {their_shots / n * scale:.1f} "
+          f"(goals per shot: ours {sum(h.ours for h in halves) / max(shots, 1):.2f}, "
+          f"theirs {sum(h.theirs for h in halves) / max(their_shots, 1):.2f})")
     diffs = [(h.ours - h.theirs) * scale for h in halves]
     mean_diff = sum(diffs) / n
     sd = math.sqrt(sum((d - mean_diff) ** 2 for d in diffs) / (n - 1)) if n > 1 else 0.0
