@@ -579,6 +579,22 @@ def test_only_goal_side_players_press_their_ball() -> None:
     assert px < ball[0]  # the press point is goal-side of the ball
 
 
+def test_at_our_byline_goal_side_means_nearer_our_goal_centre() -> None:
+    """helios dribbled along our goal line and cut inside: their dribbler at (-50, -18) cannot have anybody
+    nearer our goal line, so the one of ours between him and the goal (nearer its centre) presses, one
+    further from the goal than the ball does not."""
+    ball = (-50.0, -18.0)
+    opps = (PlayerInfo(9, -50.4, -18.0), PlayerInfo(10, -30.0, 5.0))
+    chaser = mate(6, -49.0, -19.5)
+    inside, outside = agent(2), agent(3)
+    inside.decide_view(view(x=-47.0, y=-12.0, ball=ball, opponents=opps, teammates=(chaser,)))
+    outside.decide_view(view(x=-43.0, y=-24.0, ball=ball, opponents=opps, teammates=(chaser,)))
+    assert inside.last_action == "press"
+    tx, ty = inside.last_target
+    assert math.hypot(tx + 52.5, ty) < math.hypot(ball[0] + 52.5, ball[1])  # between the ball and the goal
+    assert outside.last_action != "press"
+
+
 def test_midfielders_mark_too_when_the_ball_is_deep_in_our_half() -> None:
     """A formation whose roles name unum 9 a midfielder: with the ball behind DEEP_MARK_X he marks the man
     that the defenders (kick-off spot behind -15) leave free; with the ball further up he keeps formation."""
