@@ -26,6 +26,7 @@ from team.behaviors import with_ball as wb
 from team.behaviors import without_ball as nb
 from team.body import DEFAULT_BODY, BodyParams, max_dash_power
 from team.geometry import DEG, RAD, clamp, normalize_angle
+from team.landmarks import GOAL_HALF_WIDTH
 from team.skills.move_to import move_to
 from team.tactics.snapshot import Action, PlayerInfo
 
@@ -33,7 +34,6 @@ log = logging.getLogger(__name__)
 
 BALL_DECAY = 0.94
 GOAL_LINE_X = 52.5
-GOAL_HALF_WIDTH = 7.01
 PREDICT_CYCLES = 3  # how far ahead the ball is extrapolated for positioning
 ARRIVE_TOLERANCE = 0.7  # m: move_to's "arrived" radius
 MOVE_TOLERANCE = 0.5  # m: re-`move` in before_kick_off when farther than this from the kick-off spot

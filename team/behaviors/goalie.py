@@ -10,9 +10,10 @@ import math
 
 from team.body import DEFAULT_BODY, BodyParams, step_dash, turn_actual, turn_moment_for
 from team.geometry import RAD, normalize_angle
+from team.landmarks import GOAL_HALF_WIDTH
 
 GOAL_X = -52.5
-POST_Y = 7.01
+POST_Y = GOAL_HALF_WIDTH
 AREA_X = -52.5 + 16.5
 AREA_Y = 20.16
 CATCH_LEN = 1.2

@@ -10,13 +10,14 @@ from typing import NamedTuple
 
 from team.body import top_speed
 from team.geometry import DEG, RAD
+from team.landmarks import GOAL_HALF_WIDTH
 from team.tactics.evaluate import HALF_L, HALF_W, MATE_DELAY
 from team.tactics.offside import offside_applies
 from team.tactics.snapshot import Snapshot
 
 BALL_SPEED_MAX = 3.0
 KICK_ACCEL_MAX = 2.7
-GOAL_POST_Y = 7.01
+GOAL_POST_Y = GOAL_HALF_WIDTH
 SHOT_RANGE = 30.0  # consider shots from at most this distance to the goal centre
 SHOT_POINTS = (-6.2, -4.4, -2.2, 0.0, 2.2, 4.4, 6.2)
 SHOT_MULTI_BELOW = 2.4  # one-kick shot speed below which a two-kick full-speed shot is also considered

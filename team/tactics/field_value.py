@@ -5,11 +5,13 @@ from __future__ import annotations
 
 import math
 
+from team.landmarks import GOAL_HALF_WIDTH
+
 HALF_L = 52.5
 HALF_W = 34.0
 PENALTY_X = 52.5 - 16.5
 PENALTY_HALF_W = 20.16
-GOAL_POST_Y = 7.01
+GOAL_POST_Y = GOAL_HALF_WIDTH
 REF_ANGLE = 2.0 * math.atan2(GOAL_POST_Y, 11.0)  # the mouth seen from the penalty spot (64.9 degrees)
 
 
