@@ -27,6 +27,8 @@ DRIBBLE_DIRS = (-90.0, -60.0, -30.0, 0.0, 30.0, 60.0, 90.0)
 DRIBBLE_SPEED = 0.8
 DRIBBLE_CYCLES = 6  # the dribble target is where the ball is after this many cycles
 PASS_MIN, PASS_MAX = 3.0, 45.0
+PASS_END_BASE, PASS_END_SLOPE = 0.9, 0.05  # arrival speed of a pass: base + slope * distance, ...
+PASS_END_MIN, PASS_END_MAX = 1.2, 2.0  # ... within these bounds (m/cycle)
 THROUGH_AHEAD = (7.0, 12.0)
 MAX_THROUGH_RECEIVERS = 3
 CLEAR_TARGETS_Y = (-28.0, -14.0, 0.0, 14.0, 28.0)
@@ -70,8 +72,10 @@ def max_speed_along(ux: float, uy: float, accel: float, bvx: float, bvy: float) 
 
 
 def pass_speed(dist: float, decay: float) -> float:
-    """First speed for a pass over dist: arrive with 0.6..1.5 m/cycle (faster for longer passes)."""
-    end = min(max(0.5 + 0.04 * dist, 0.6), 1.5)
+    """First speed for a pass over dist: arrive with PASS_END_MIN..PASS_END_MAX m/cycle (faster for longer
+    passes). helios' completed passes in the reference half went 15-17 m at a first speed of 2.6 (arriving
+    at ~1.7); ours went 9.5 m at 1.8 (arriving at 0.6-1.5) and a third of them were cut out."""
+    end = min(max(PASS_END_BASE + PASS_END_SLOPE * dist, PASS_END_MIN), PASS_END_MAX)
     return end + dist * (1.0 - decay)
 
 
