@@ -155,3 +155,30 @@ def test_should_tackle_from_a_snapshot():
     # nobody near the ball (it is ours to take): no tackle
     s = Snapshot(x=0.0, y=0.0, ball_x=1.5, ball_y=0.0, body=0.0, opponents=[(9, 10.0, 0.0)])
     assert should_tackle(s)[0] is False
+
+
+@settings(max_examples=60, deadline=None)
+@given(dist=st.floats(3.0, 45.0))
+def test_a_pass_arrives_at_helios_like_speed(dist: float) -> None:
+    """Stepping the ball by the doc's decay (0.94) from pass_speed: it covers the distance and arrives at
+    1.2-2.0 m/cycle, faster for longer passes (helios' completed passes arrived at ~1.7 m/cycle)."""
+    from team.tactics.candidates import pass_speed
+
+    def arrival(d: float) -> float:
+        v, s = pass_speed(d, 0.94), 0.0
+        while s + v < d:
+            s, v = s + v, v * 0.94
+        return v - (d - s) * 0.06  # the speed when the ball is at d (linear within the last step)
+
+    end = arrival(dist)
+    assert 1.2 - 0.2 <= end <= 2.0 + 1e-9
+    assert arrival(min(dist + 5.0, 45.0)) >= end - 1e-9
+
+
+def test_the_value_rises_faster_in_their_half() -> None:
+    """Gains per metre towards their goal (centre line) are larger in their half than in ours, and in their
+    half a ball 15 m further up is worth clearly more (x 20 -> 35: at least 1.45 times)."""
+    gain_ours = field_value(-10.0, 0.0) - field_value(-25.0, 0.0)
+    gain_theirs = field_value(35.0, 0.0) - field_value(20.0, 0.0)
+    assert gain_theirs > 1.5 * gain_ours
+    assert field_value(35.0, 0.0) >= 1.45 * field_value(20.0, 0.0)

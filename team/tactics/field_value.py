@@ -12,6 +12,10 @@ HALF_W = 34.0
 PENALTY_X = 52.5 - 16.5
 PENALTY_HALF_W = 20.16
 GOAL_POST_Y = GOAL_HALF_WIDTH
+# In their half the value rises faster (quadratically): with a linear rise a pass 15 m forward had to keep
+# the ball 1.34 times as often as a sideways one (now 1.47, x = 20 to 35) and the team passed sideways in
+# midfield (self-play: ten goalless halves). Our half is unchanged: there losing the ball decides.
+ATTACK_BONUS = 0.25  # (more saturates the value at 1 in front of their goal)
 REF_ANGLE = 2.0 * math.atan2(GOAL_POST_Y, 11.0)  # the mouth seen from the penalty spot (64.9 degrees)
 
 
@@ -36,7 +40,9 @@ def field_value(x: float, y: float) -> float:
     shot = 0.4 + 0.6 * (mouth / REF_ANGLE if mouth < REF_ANGLE else 1.0)
     w = (40.0 - dg) / 20.0
     shot = 1.0 - (1.0 - shot) * (0.0 if w < 0.0 else 1.0 if w > 1.0 else w)
-    v = 0.55 * fx + 0.45 * math.exp(-dg / 18.0) * shot - 0.12 * (y / HALF_W) ** 2
+    ahead = x / HALF_L if x > 0.0 else 0.0
+    v = 0.55 * fx + ATTACK_BONUS * ahead * ahead + 0.45 * math.exp(-dg / 18.0) * shot
+    v -= 0.12 * (y / HALF_W) ** 2
     if x < -PENALTY_X and -PENALTY_HALF_W < y < PENALTY_HALF_W:
         v -= 0.15
     return 0.0 if v < 0.0 else 1.0 if v > 1.0 else v
