@@ -339,6 +339,7 @@ class Agent:
         self._mode_age = 0  # decisions since the play mode changed
         self._catch_ban = 0  # cycles left of the catch ban
         self._goalie_ball = False  # the current free kick follows our goalie's catch
+        self._catch_moved = False  # ... and the goalie has moved with the ball to his kick spot
         self._last_touch_ours = False  # the last kick we saw was made by a teammate (back-pass rule)
         self._prev_ball_vel = (0.0, 0.0)
         self._prev_ball_pos: tuple[float, float] | None = None
@@ -459,6 +460,12 @@ class Agent:
                 self._goalie_ball = bool(ours0)
             elif base0 != "free_kick" or not ours0:
                 self._goalie_ball = False
+            elif ball is not None and gk.in_our_area(ball[0], ball[1]):
+                # the server says goalie_catch_ball and free_kick in the same cycle: often only the free kick
+                # is heard. Our free kick in our own box is the goalie's (a field player took it from our
+                # goal line and helios cut it out in front of our goal)
+                self._goalie_ball = True
+            self._catch_moved = False
             self._mode, self._mode_age = v.play_mode, 0
         else:
             self._mode_age += 1
@@ -778,6 +785,11 @@ class Agent:
         if not taker:
             return self._positioning(v, ball, base, True, our_ball=True)
         if dist <= self._p.kickable_area:
+            if goalie_ball and self.goalie and not self._catch_moved:
+                self._catch_moved = True  # one move (two are allowed): the belief of it lags a cycle or two
+                sx, sy = gk.kick_spot(ball, [(o.x, o.y) for o in v.opponents])
+                self.last_action, self.last_target = "kick_spot", (sx, sy)
+                return f"(move {_fmt(sx)} {_fmt(sy)})"
             if self._mode_age < sp.wait_cycles(base) and self._mode_age < sp.LATEST:
                 self.last_action = "wait"
                 return self._turn_to(v, 52.5, 0.0)[0] if not goalie_ball else "(turn 0)"

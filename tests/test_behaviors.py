@@ -808,3 +808,24 @@ def test_a_marker_watches_both_the_ball_and_his_man() -> None:
     heads = [_neck_dir(v2, a.decide_view(v2)) for _ in range(2)]
     to_near = math.degrees(math.atan2(near_ball[1] - v.y, near_ball[0] - v.x))
     assert all(gap(h, to_near) < 25.0 for h in heads), (a.last_action, heads, to_near)
+
+
+def test_our_free_kick_in_our_box_is_the_goalies_and_he_moves_to_the_free_side_first() -> None:
+    """The server says goalie_catch_ball and free_kick in one cycle, so only free_kick_l may be heard: the
+    goalie (ball at his feet on the goal line) moves once to the side of our box with fewer opponents
+    (KICK_SPOT, inside the area), then waits like any taker; a defender next to the ball does not take it."""
+    ball = (-51.3, -5.0)
+    opps = (PlayerInfo(9, -40.0, 12.0), PlayerInfo(10, -35.0, 16.0), PlayerInfo(11, -30.0, -25.0))
+    g = agent(1, goalie=True)
+    v = view(play_mode="free_kick_l", x=-51.6, y=-5.3, ball=ball, opponents=opps)
+    name, args = cmd_of(g.decide_view(v))
+    assert name == "move" and args == [pytest.approx(gk.KICK_SPOT[0]), pytest.approx(-gk.KICK_SPOT[1])]
+    assert gk.in_our_area(args[0], args[1], margin=2.0)
+    # there (the belief has caught up) he does not move again: he waits for his teammates
+    v2 = view(play_mode="free_kick_l", x=args[0], y=args[1], ball=(args[0] + 0.5, args[1]), opponents=opps)
+    name2, _ = cmd_of(g.decide_view(v2))
+    assert name2 != "move" and g.last_action == "wait"
+    d = agent(5)
+    d.decide_view(view(play_mode="free_kick_l", x=-50.5, y=-4.0, ball=ball, opponents=opps,
+                       teammates=(mate(1, -51.6, -5.3, goalie=True),)))
+    assert d.last_action not in ("to_ball", "wait", "kick")

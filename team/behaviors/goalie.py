@@ -34,6 +34,7 @@ GUARD_TURN = 75.0  # deg off the ball (towards the far post) that the waiting go
 GUARD_KEEP_Y = 4.0  # m: a ball this near the centre line keeps the goalie's current side
 FACE_SLACK = 40.0  # deg: more off his guard body direction than this, the goalie turns to it ...
 TURN_BALL_DIST = 15.0  # ... when the ball is farther than this (no shot can come in the cycle he turns)
+KICK_SPOT = (-40.0, 13.0)  # inside our penalty area (x < -36, |y| < 20.16), |y| mirrored to the free side
 BLOCK_SPEED = 0.8  # m a cycle the goalie covers on the way to a shot's path (accelerating from rest)
 
 
@@ -102,6 +103,20 @@ def block_dash(x: float, y: float, vx: float, vy: float, body: float, path: list
             if _stops_it(px, py, turned, ball, reach):
                 return f"(turn {turn_moment_for(theta, math.hypot(vx, vy), p.inertia_moment):.4g})", ball
     return None
+
+
+def kick_spot(ball: tuple[float, float], opponents: list[tuple[float, float]]) -> tuple[float, float]:
+    """Where the goalie moves with a caught ball before his free kick: the side of our penalty area
+    (KICK_SPOT) with fewer opponents within 20 m, the ball's side on a tie. Kicking from where he caught it,
+    on the goal line, a field player's short pass from there was cut out in front of our goal."""
+    sx, sy = KICK_SPOT
+    crowd = {side: sum(1 for ox, oy in opponents if math.hypot(ox - sx, oy - side * sy) < 20.0)
+             for side in (-1.0, 1.0)}
+    if crowd[-1.0] == crowd[1.0]:
+        side = 1.0 if ball[1] >= 0.0 else -1.0
+    else:
+        side = -1.0 if crowd[-1.0] < crowd[1.0] else 1.0
+    return (sx, side * sy)
 
 
 def guard_body(x: float, y: float, body: float, ball: tuple[float, float]) -> float:
