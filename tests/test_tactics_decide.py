@@ -253,3 +253,21 @@ def test_any_situation_gives_a_consistent_legal_action(me, bang, body, mates, op
         assert same[0][1] <= s.offside_line  # never a pass to a receiver in an offside position
     if mode != "play_on":
         assert a.kind != "dribble"
+
+
+def test_kicks_from_our_box_carry_extra_risk_and_may_go_out_over_the_touchline() -> None:
+    """The same pass (teammate 12 m straight ahead, an opponent 3.5 m off the lane) is rated less safe from
+    inside our penalty area than from midfield (BOX_RISK), and deep in our half a clear out over the
+    nearer touchline is among the candidates."""
+    from team.tactics.candidates import HALF_W, generate
+
+    def pass_success(bx: float) -> float:
+        snap = Snapshot(x=bx - 0.5, y=5.0, ball_x=bx, ball_y=5.0, body=0.0, unum=4,
+                        teammates=[(6, bx + 12.0, 5.0)], opponents=[(9, bx + 6.0, 8.5)])
+        return max(a.success for a in rank_actions(snap) if a.kind == "pass" and a.receiver == 6)
+
+    assert 1.0 - pass_success(-45.0) > 2.0 * (1.0 - pass_success(-20.0))  # the risk of losing it: > twice
+    snap = Snapshot(x=-45.5, y=10.0, ball_x=-45.0, ball_y=10.0, body=0.0)
+    assert any(c.kind == "clear" and c.ty >= HALF_W for c in generate(snap))
+    snap = Snapshot(x=-45.5, y=-10.0, ball_x=-45.0, ball_y=-10.0, body=0.0)
+    assert any(c.kind == "clear" and c.ty <= -HALF_W for c in generate(snap))

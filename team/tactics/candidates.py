@@ -32,6 +32,8 @@ PASS_END_MIN, PASS_END_MAX = 1.2, 2.0  # ... within these bounds (m/cycle)
 THROUGH_AHEAD = (7.0, 12.0)
 MAX_THROUGH_RECEIVERS = 3
 CLEAR_TARGETS_Y = (-28.0, -14.0, 0.0, 14.0, 28.0)
+TOUCH_CLEAR_X = -30.0  # ball behind this x: also a clear out over the nearer touchline ...
+TOUCH_CLEAR_AHEAD = 25.0  # ... aimed this far up the pitch
 
 
 class Candidate(NamedTuple):
@@ -177,6 +179,10 @@ def generate(snap: Snapshot) -> list[Candidate]:
         tx = min(bx + 35.0, 40.0)
         for ty in CLEAR_TARGETS_Y:
             _kick("clear", snap, tx, ty, BALL_SPEED_MAX, accel, 0, out, need_reach=False)
+        if bx < TOUCH_CLEAR_X:  # out over the nearer touchline: their throw-in far from our goal
+            side = 1.0 if by >= 0.0 else -1.0
+            _kick("clear", snap, bx + TOUCH_CLEAR_AHEAD, side * HALF_W, BALL_SPEED_MAX, accel, 0, out,
+                  need_reach=False)
     if snap.play_mode.startswith("goal_kick"):  # the ball must leave our penalty area
         out = [c for c in out if not (c.tx < -HALF_L + 16.5 and abs(c.ty) < 20.16)]
     return out

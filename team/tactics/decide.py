@@ -43,6 +43,10 @@ PASS_EXTRA = 6  # cycles beyond the ball's arrival at the target still checked
 # through passes 0.83 / 0.30, passes 0.76 / 0.63); these shifts fit the outcomes best (least Brier score,
 # scripts/calibrate_actions.py). Picking the best of many noisy estimates favours the overrated ones.
 KIND_RISK = {"pass": 1.0, "through": 2.5, "dribble": 2.25, "clear": 2.0}
+# ... and taken off again for any kick from inside our penalty area: of our kicks of 1.5 m/cycle or more
+# from there (nine helios halves of session 4), 31 of the 72 that stayed in play went to helios, whose
+# first touch was (median) at x = -33, in front of our box; a third of helios' goals came within 25 cycles.
+BOX_RISK = 2.0
 
 
 class Outcome(NamedTuple):
@@ -121,6 +125,8 @@ def _eval_kick(ev: Evaluator, snap: Snapshot, c: Candidate, onside: list[Reacher
     loss = _loss(*ev.ball_at(bx, by, c.ux, c.uy, c.speed, t_opp if t_opp < NEVER else lim))
     best = None
     risk = KIND_RISK.get(c.kind, 0.0)
+    if _in_our_area(bx, by):
+        risk += BOX_RISK
     for tk in takes:
         margin = (lim + 3 - tk if t_opp >= NEVER else t_opp - tk) - risk
         pk = ev.success(margin) * conf
