@@ -87,6 +87,7 @@ PRESS_RADIUS = 12.0  # m: only players this near the ball press
 PRESS_GOAL_SIDE = 0.5  # m: ... and only those at least this much nearer our goal line than the ball
 BYLINE_X = -36.0  # ball behind this x (level with our box): goal-side means nearer our goal centre
 MARK_X = 20.0  # markers mark while the ball is behind this x
+FORWARD_LINE_BALL_X = -25.0  # our ball beyond this x: the forwards wait on the offside line
 DEEP_MARK_X = -20.0  # ball behind this x: the midfielders mark too (helios' shooters in our box were free)
 
 _MOVE_MODES = ("before_kick_off", "goal_")
@@ -327,7 +328,9 @@ class Agent:
         field = [(math.hypot(float(p[0]), float(p[1])), i + 1) for i, p in enumerate(spots) if i != 0]
         self.kick_off_taker = min(field)[1]
         self.marker_rows = tuple(i for i, p in enumerate(spots) if i != 0 and float(p[0]) < MARKER_ROLE_X)
-        mids = {i for i, r in enumerate(getattr(kick_off, "roles", ())) if i != 0 and r.type == "MF"}
+        roles = getattr(kick_off, "roles", ())
+        self.forward_rows = tuple(i for i, r in enumerate(roles) if i != 0 and r.type == "FW")
+        mids = {i for i, r in enumerate(roles) if i != 0 and r.type == "MF"}
         self.deep_marker_rows = tuple(sorted(set(self.marker_rows) | mids))
         self._cache_key: tuple[int, float, float] | None = None
         self._cache_target = (0.0, 0.0)
@@ -866,6 +869,9 @@ class Agent:
                 if self.row in marks:
                     (tx, ty), self._watch = marks[self.row]  # the neck watches the man himself too
                     tag = "mark"
+            if our_ball and kind == "play" and self.row in self.forward_rows and bp[0] > FORWARD_LINE_BALL_X:
+                tx, ty = nb.on_the_line(tx, ty, v.opponents, bp[0])
+                tag = "line"
             if kind in ("setplay", "pause") and not ours:
                 tx, ty = sp.keep_clear(tx, ty, ball, base)
             if base not in ("goal_kick", "kick_in", "corner_kick") or not ours:

@@ -829,3 +829,28 @@ def test_our_free_kick_in_our_box_is_the_goalies_and_he_moves_to_the_free_side_f
     d.decide_view(view(play_mode="free_kick_l", x=-50.5, y=-4.0, ball=ball, opponents=opps,
                        teammates=(mate(1, -51.6, -5.3, goalie=True),)))
     assert d.last_action not in ("to_ball", "wait", "kick")
+
+
+def test_forwards_wait_on_the_offside_line_when_we_have_the_ball() -> None:
+    """Our ball in midfield (a teammate has it at his feet), their back line at x = 20: a forward of the
+    formation (FW role) waits 1.5 m behind the offside line rather than at his formation target (-3 + 0);
+    a midfielder keeps his formation target; with their ball the forward keeps his too."""
+    from formations import Role
+
+    class WithRoles(Linear):
+        roles = tuple(Role(u, "r", "FW" if u >= 10 else "MF" if u >= 6 else "DF", "C", 0)
+                      for u in range(1, 12))
+
+    forms = {"before_kick_off": WithRoles(0.0), "normal": WithRoles()}
+    ball = (0.0, 0.0)
+    back = tuple(PlayerInfo(2 + i, 20.0, -15.0 + 10.0 * i) for i in range(4))
+    holder = mate(7, -0.5, 0.0)
+    fw = Agent(forms, unum=10, positioning_only=False)
+    fw.decide_view(view(x=-5.0, y=-25.0, ball=ball, opponents=back, teammates=(holder,)))
+    assert fw.last_action == "line" and fw.last_target[0] == pytest.approx(20.0 - 1.5)
+    mf = Agent(forms, unum=8, positioning_only=False)
+    mf.decide_view(view(x=-18.0, y=20.0, ball=ball, opponents=back, teammates=(holder,)))
+    assert mf.last_action != "line" and mf.last_target[0] < 0.0
+    theirs = Agent(forms, unum=10, positioning_only=False)
+    theirs.decide_view(view(x=-5.0, y=-25.0, ball=ball, opponents=(*back, PlayerInfo(9, 0.4, 0.0))))
+    assert theirs.last_action != "line"

@@ -22,6 +22,7 @@ MARK_RADIUS = 18.0  # m around a defender's formation target in which he looks f
 MARK_DIST = 1.5
 HOLDER_DIST = 2.0  # m: the opponent this near the ball is on it (not marked, see assign_marks)
 OFFSIDE_MARGIN = 1.0
+FORWARD_LINE_GAP = 1.5  # m behind our offside line where forwards wait while we have the ball
 TACKLE_DIST = 2.0
 
 
@@ -122,6 +123,14 @@ def chase(ball: tuple[float, float], vel: tuple[float, float], me: tuple[float, 
     x, y, vx, vy, body = me
     return ic.chase_command(ball, vel, (x, y), (vx, vy), body, ic.move_model(params, effort),
                             margin=ic.SELF_MARGIN)
+
+
+def on_the_line(tx: float, ty: float, opps: Sequence[Any], ball_x: float,
+                gap: float = FORWARD_LINE_GAP) -> tuple[float, float]:
+    """A forward's waiting target pushed up to ``gap`` m behind our offside line (never pulled back): from
+    there a through ball behind their defence is on, and their back line is pushed towards its goal."""
+    line = offside_line_for_us([o.x for o in opps if o.conf >= MIN_CONF], ball_x)
+    return (max(tx, line - gap), ty)
 
 
 def offside_cap(tx: float, ty: float, opps: Sequence[Any], ball_x: float) -> tuple[float, float]:
