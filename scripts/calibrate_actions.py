@@ -2,7 +2,7 @@
 
 Usage: python scripts/calibrate_actions.py DIR [DIR ...] [--team DelaunayFC]
 Each DIR is a match directory (one .rcg, one .rcl, TEAM-UNUM.log written at --log-level INFO); the table
-pools all of them. See docs/readme/calibration.md.
+pools all of them. See docs/calibration.md.
 """
 
 from __future__ import annotations
