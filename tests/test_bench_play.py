@@ -2,11 +2,10 @@
 
 from __future__ import annotations
 
-import importlib.util
-import sys
 from pathlib import Path
 
 import numpy as np
+from script_module import load_script
 
 import formations
 from team.config import load_config
@@ -15,12 +14,7 @@ ROOT = Path(__file__).resolve().parents[1]
 
 
 def _bench_play():
-    spec = importlib.util.spec_from_file_location("bench_play", ROOT / "scripts" / "bench_play.py")
-    assert spec is not None and spec.loader is not None
-    mod = importlib.util.module_from_spec(spec)
-    sys.modules["bench_play"] = mod  # dataclasses look their module up while the class is built
-    spec.loader.exec_module(mod)
-    return mod
+    return load_script("bench_play")
 
 
 def test_sbsp_variant_fits_every_situation_formation_by_least_squares(tmp_path: Path) -> None:

@@ -2,26 +2,18 @@
 
 from __future__ import annotations
 
-import importlib.util
 import math
-import sys
 from pathlib import Path
 
 import pytest
+from script_module import load_script
 
 from team.replay.rcg import read_rcg
 from team.replay.stats import match_stats
 
-ROOT = Path(__file__).resolve().parents[1]
-
 
 def _report():
-    spec = importlib.util.spec_from_file_location("goal_report", ROOT / "scripts" / "goal_report.py")
-    assert spec is not None and spec.loader is not None
-    mod = importlib.util.module_from_spec(spec)
-    sys.modules["goal_report"] = mod  # dataclasses look their module up while the class is built
-    spec.loader.exec_module(mod)
-    return mod
+    return load_script("goal_report")
 
 
 def test_each_conceded_goal_is_traced_to_a_shot_on_target(shared_dir: Path) -> None:

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import importlib.util
 import math
 from pathlib import Path
 
@@ -10,6 +9,7 @@ import numpy as np
 import pytest
 from hypothesis import given
 from hypothesis import strategies as st
+from script_module import load_script
 
 from team.replay import outcomes as oc
 
@@ -214,11 +214,7 @@ def test_directory_errors(tmp_path: Path) -> None:
 
 
 def _cli():
-    spec = importlib.util.spec_from_file_location("calibrate_actions", ROOT / "scripts/calibrate_actions.py")
-    assert spec is not None and spec.loader is not None
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
-    return mod
+    return load_script("calibrate_actions")
 
 
 def test_cli_bad_input_exits_2(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
