@@ -18,7 +18,6 @@ AGENT_FMT = "%s %s at (%.1f, %.1f): %s -> %s (%s; p %.2f)"
 HEADER = "2026-12-13 10:41:02,123 DelaunayFC-10 INFO team.agent: "
 REAL_LINE = ("2026-12-13 10:41:02,123 DelaunayFC-10 INFO team.agent: play_on 10 at (8.8, 21.5): dribble -> "
              "(kick 46.575 -141.433) (dribble: 10 takes it @6.0, opp 7@7.0; p 0.91)")
-ROOT = Path(__file__).resolve().parent.parent
 REAL_DIR = Path("/tmp/s4s3")
 
 
