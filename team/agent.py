@@ -84,8 +84,7 @@ PRESSERS = 2  # their ball in our half: the chaser and the next nearest field pl
 PRESS_X = 0.0
 PRESS_DIST = 1.2  # m goal-side of the ball
 PRESS_RADIUS = 12.0  # m: only players this near the ball press
-PRESS_GOAL_SIDE = 0.5  # m: ... and only those at least this much nearer our goal line than the ball
-BYLINE_X = -36.0  # ball behind this x (level with our box): goal-side means nearer our goal centre
+# ... and only those goal-side of it (without_ball.goal_side)
 MARK_X = 20.0  # markers mark while the ball is behind this x
 FORWARD_LINE_BALL_X = -25.0  # our ball beyond this x: the forwards wait on the offside line
 DEEP_MARK_X = -20.0  # ball behind this x: the midfielders mark too (helios' shooters in our box were free)
@@ -93,16 +92,6 @@ DEEP_MARK_X = -20.0  # ball behind this x: the midfielders mark too (helios' sho
 _MOVE_MODES = ("before_kick_off", "goal_")
 _SETPLAYS = ("free_kick_", "kick_in_", "corner_kick_", "goal_kick_", "indirect_free_kick_")
 _NO_PLAYERS: tuple[PlayerInfo, ...] = ()
-
-
-def goal_side(x: float, y: float, ball: tuple[float, float]) -> bool:
-    """A player is goal-side of the ball (and may press it): PRESS_GOAL_SIDE nearer our goal line, or, with
-    the ball level with our box, that much nearer our goal centre. helios dribbled along our goal line and
-    cut inside to shoot with none of ours pressing: at the byline nobody can be nearer the line."""
-    if x < ball[0] - PRESS_GOAL_SIDE:
-        return True
-    nearer = math.hypot(x + 52.5, y) < math.hypot(ball[0] + 52.5, ball[1]) - PRESS_GOAL_SIDE
-    return ball[0] < BYLINE_X and nearer
 
 
 class View(NamedTuple):
@@ -829,7 +818,7 @@ class Agent:
         """How many goal-side field teammates are nearer the ball than we are (the chaser may be one)."""
         mine = math.hypot(ball[0] - v.x, ball[1] - v.y)
         return sum(1 for t in v.teammates if not t.goalie and t.conf >= nb.MIN_CONF
-                   and goal_side(t.x, t.y, ball) and math.hypot(ball[0] - t.x, ball[1] - t.y) < mine)
+                   and nb.goal_side(t.x, t.y, ball) and math.hypot(ball[0] - t.x, ball[1] - t.y) < mine)
 
     def _positioning(self, v: View, ball: tuple[float, float], base: str, ours: bool | None,
                      our_ball: bool) -> str:
@@ -856,7 +845,7 @@ class Agent:
         press = press and math.hypot(bp[0] - v.x, bp[1] - v.y) < PRESS_RADIUS
         # only from goal-side: a presser in front of the ball is dribbled past (helios walked through the
         # middle past our two centre backs, who had stepped up level with the ball to press it)
-        press = press and goal_side(v.x, v.y, bp)
+        press = press and nb.goal_side(v.x, v.y, bp)
         if press and self._press_rank(v, bp) < PRESSERS:
             px, py = nb.mark_point_of(bp[0], bp[1], PRESS_DIST)
             return self._go_or_face(v, px, py, ball, "press", sprint=True)

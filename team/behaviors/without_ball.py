@@ -26,6 +26,8 @@ HOLDER_DIST = 2.0  # m: the opponent this near the ball is on it (not marked, se
 OFFSIDE_MARGIN = 1.0
 FORWARD_LINE_GAP = 1.5  # m behind our offside line where forwards wait while we have the ball
 TACKLE_DIST = 2.0
+PRESS_GOAL_SIDE = 0.5  # m: a presser is at least this much nearer our goal line than the ball ...
+BYLINE_X = -36.0  # ... or, with the ball behind this x (level with our box), nearer our goal centre
 
 
 class Race(NamedTuple):
@@ -133,6 +135,16 @@ def on_the_line(tx: float, ty: float, opps: Sequence[Any], ball_x: float,
     there a through ball behind their defence is on, and their back line is pushed towards its goal."""
     line = offside_line_for_us([o.x for o in opps if o.conf >= MIN_CONF], ball_x)
     return (max(tx, line - gap), ty)
+
+
+def goal_side(x: float, y: float, ball: tuple[float, float]) -> bool:
+    """A player is goal-side of the ball (and may press it): PRESS_GOAL_SIDE nearer our goal line, or, with
+    the ball level with our box, that much nearer our goal centre. helios dribbled along our goal line and
+    cut inside to shoot with none of ours pressing: at the byline nobody can be nearer the line."""
+    if x < ball[0] - PRESS_GOAL_SIDE:
+        return True
+    nearer = math.hypot(x + 52.5, y) < math.hypot(ball[0] + 52.5, ball[1]) - PRESS_GOAL_SIDE
+    return ball[0] < BYLINE_X and nearer
 
 
 def offside_cap(tx: float, ty: float, opps: Sequence[Any], ball_x: float) -> tuple[float, float]:
