@@ -121,9 +121,10 @@ def kick_spot(ball: tuple[float, float], opponents: list[tuple[float, float]]) -
 
 def guard_body(x: float, y: float, body: float, ball: tuple[float, float]) -> float:
     """The body direction the goalie waits in: GUARD_TURN off the ball towards the far post, so that dashes
-    along the goal mouth run at full (forward) or back-dash rate instead of the side rate. Shots from our box
-    (block_dash, doc physics, seen one cycle late) are stopped 0.82 of the time so against 0.78 facing the
-    ball. A ball level with the goal centre keeps the side nearer the current body."""
+    along the goal mouth run at full (forward) or back-dash rate instead of the side rate. Of a grid of shots
+    from our box (block_dash, doc physics, seen one cycle late) he stops 0.82 so against 0.78 facing the
+    ball. A ball within GUARD_KEEP_Y of the centre line keeps the side nearer his current body (no turn
+    each time it crosses)."""
     ang = math.atan2(ball[1] - y, ball[0] - x) * RAD
     if abs(ball[1]) > GUARD_KEEP_Y:
         return normalize_angle(ang - math.copysign(GUARD_TURN, ball[1]))
