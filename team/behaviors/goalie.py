@@ -122,7 +122,7 @@ def kick_spot(ball: tuple[float, float], opponents: list[tuple[float, float]]) -
 def guard_body(x: float, y: float, body: float, ball: tuple[float, float]) -> float:
     """The body direction the goalie waits in: GUARD_TURN off the ball towards the far post, so that dashes
     along the goal mouth run at full (forward) or back-dash rate instead of the side rate. Of a grid of shots
-    from our box (block_dash, doc physics, seen one cycle late) he stops 0.82 so against 0.78 facing the
+    from our box (block_dash, doc physics, seen one cycle late) he stops 0.82 of them, 0.78 facing the
     ball. A ball within GUARD_KEEP_Y of the centre line keeps the side nearer his current body (no turn
     each time it crosses)."""
     ang = math.atan2(ball[1] - y, ball[0] - x) * RAD
