@@ -20,8 +20,6 @@ MIN_CONF = 0.3  # teammates/opponents with a lower track confidence are ignored 
 REACH_HORIZON = 60  # cycles searched for teammates/opponents
 MARK_RADIUS = 18.0  # m around a defender's formation target in which he looks for an opponent to mark
 MARK_DIST = 1.5
-TIGHT_MARK_DIST = 0.8  # m goal-side of a man within TIGHT_MARK_RADIUS of our goal centre (helios' shooters
-TIGHT_MARK_RADIUS = 22.0  # ... in our box had our nearest player 3-4 m away)
 HOLDER_DIST = 2.0  # m: the opponent this near the ball is on it (not marked, see assign_marks)
 OFFSIDE_MARGIN = 1.0
 FORWARD_LINE_GAP = 1.5  # m behind our offside line where forwards wait while we have the ball
@@ -186,8 +184,7 @@ def mark_assignments(targets: Sequence[tuple[float, float]], markers: Sequence[i
         if math.hypot(tx - o.x, ty - o.y) > MARK_RADIUS:
             continue
         free.remove(best)
-        near_goal = math.hypot(o.x + 52.5, o.y) < TIGHT_MARK_RADIUS
-        out[best] = (mark_point(o.x, o.y, TIGHT_MARK_DIST if near_goal else MARK_DIST), (o.x, o.y))
+        out[best] = (mark_point(o.x, o.y, MARK_DIST), (o.x, o.y))
     return out
 
 
