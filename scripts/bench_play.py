@@ -132,16 +132,18 @@ def sbsp_team(out_dir: Path, conf: Path = TEAM_CONF) -> Path:
     return team_yaml
 
 
-def play_half(cycles: int, log_dir: Path, opponent: str) -> Half:
-    """One half and its figures."""
+def play_half(cycles: int, log_dir: Path, opponent: str, player_log_level: str = "WARNING") -> Half:
+    """One half and its figures; `player_log_level` INFO makes our players log every with-ball decision
+    (what scripts/calibrate_actions.py reads)."""
     from team.match import OUR_START, run_match
     from team.replay.stats import match_stats
 
-    kw: dict[str, str] = {}
+    ours = f"{OUR_START} --log-level {player_log_level}"
+    kw: dict[str, str] = {"left": ours}
     if opponent == "helios":
-        kw = {"right": HELIOS, "right_name": "HELIOS_base"}
+        kw["right"], kw["right_name"] = HELIOS, "HELIOS_base"
     elif opponent == "sbsp":
-        kw = {"right": f"{OUR_START} --config {sbsp_team(log_dir / 'sbsp')}", "right_name": "DelaunaySBSP"}
+        kw["right"], kw["right_name"] = f"{ours} --config {sbsp_team(log_dir / 'sbsp')}", "DelaunaySBSP"
     # generous: 22 players start up slowly on a loaded machine (a half beside two matches missed 120 s)
     result = run_match(cycles, log_dir, synch=True, connect_timeout=300.0, **kw)
     h = Half(result.score_left, result.score_right, notes=list(result.notes))
@@ -168,6 +170,8 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--opponent", choices=("self", "sbsp", "helios"), default="self",
                    help="right team: ourselves, our SBSP-positioned variant, or helios-base")
     p.add_argument("--log-dir", default=None, help="keep the logs here (default: a temporary directory)")
+    p.add_argument("--player-log-level", default="WARNING", choices=("DEBUG", "INFO", "WARNING", "ERROR"),
+                   help="our players' logging level (INFO: every with-ball decision, for calibrate_actions)")
     args = p.parse_args(argv)
     if args.halves < 1 or args.cycles < 100:
         print("bench_play: --halves must be >= 1 and --cycles >= 100", file=sys.stderr)
@@ -182,7 +186,7 @@ def main(argv: list[str] | None = None) -> int:
         root = Path(args.log_dir or tmp)
         for i in range(args.halves):
             try:
-                h = play_half(args.cycles, root / f"half{i + 1}", args.opponent)
+                h = play_half(args.cycles, root / f"half{i + 1}", args.opponent, args.player_log_level)
             except MatchError as exc:
                 print(f"bench_play: half {i + 1}: {exc}", file=sys.stderr)
                 return 2
