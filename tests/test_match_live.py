@@ -13,6 +13,7 @@ import pytest
 from live_support import formation_dir, processes_mentioning
 
 from team.match import body_command_stats, final_score
+from team.replay import outcomes
 
 pytestmark = pytest.mark.live
 
@@ -24,7 +25,7 @@ def test_300_cycle_synch_match_has_a_body_command_in_99_percent_of_player_cycles
     logs = tmp_path / "logs"
     start = (
         "{python} -m team start --host {host} --port {port} --team {team} --{mode} --log-dir {log_dir} "
-        f"--formation-dir {fdir}"
+        f"--formation-dir {fdir} --log-level INFO"
     )
     proc = subprocess.run(
         [sys.executable, "-m", "team.match", "--cycles", "300", "--synch", "--log-dir", str(logs),
@@ -54,6 +55,12 @@ def test_300_cycle_synch_match_has_a_body_command_in_99_percent_of_player_cycles
         ln for p in logs.glob("DelaunayFC*-*.log") for ln in p.read_text().splitlines() if "cpu_mean_ms" in ln
     ]
     assert len(timings) == 22
+    # the INFO decision lines of this real match match the server's own kick log (calibrate_actions' input)
+    r = outcomes.match_directory(logs)
+    c = r.counts
+    assert c.decisions == c.samples + c.unmatched + c.no_touch + c.mode_change + c.multi_kick + c.bad_p
+    assert c.samples > 0 and c.unmatched <= c.decisions // 10, c.line()
+    assert {s.kind for s in r.samples} <= {"pass", "through", "dribble", "shoot", "clear", "hold"}
 
 
 HELIOS = Path("/opt/src/helios-base/src")

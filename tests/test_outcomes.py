@@ -18,7 +18,6 @@ AGENT_FMT = "%s %s at (%.1f, %.1f): %s -> %s (%s; p %.2f)"
 HEADER = "2026-12-13 10:41:02,123 DelaunayFC-10 INFO team.agent: "
 REAL_LINE = ("2026-12-13 10:41:02,123 DelaunayFC-10 INFO team.agent: play_on 10 at (8.8, 21.5): dribble -> "
              "(kick 46.575 -141.433) (dribble: 10 takes it @6.0, opp 7@7.0; p 0.91)")
-REAL_DIR = Path("/tmp/s4s3")
 
 
 # ------------------------------------------------------------------------------------------------ parser
@@ -225,10 +224,3 @@ def test_cli_bad_input_exits_2(tmp_path: Path, capsys: pytest.CaptureFixture[str
     assert "no .rcg file" in capsys.readouterr().err
 
 
-@pytest.mark.skipif(not REAL_DIR.is_dir(), reason=f"{REAL_DIR} (a local match directory) is absent")
-def test_real_directory() -> None:
-    r = oc.match_directory(REAL_DIR)
-    c = r.counts
-    assert c.decisions == c.samples + c.unmatched + c.no_touch + c.mode_change + c.multi_kick + c.bad_p
-    assert c.samples > 0 and c.unmatched <= c.decisions // 10
-    assert {s.kind for s in r.samples} <= {"pass", "through", "dribble", "shoot", "clear", "hold"}
