@@ -497,3 +497,30 @@ def test_look_at_accounts_for_this_cycles_turn():
     assert look_at(wm, 0.0, 10.0) == "(turn_neck 90)"  # +y is to the right (clockwise)
     assert look_at(wm, 0.0, 10.0, "(turn 90)") is None  # the body turn does it (v = 0: full moment)
     assert look_at(wm, -10.0, 0.0) == "(turn_neck 90)" or look_at(wm, -10.0, 0.0) == "(turn_neck -90)"
+
+
+@pytest.mark.parametrize(("dist", "near_report", "lost"), [
+    (0.8, False, True),  # believed at our feet, behind us, not reported: an unseen opponent took it
+    (2.2, False, True),
+    (0.8, True, False),  # reported as (B): still there
+    (2.9, False, False),  # at the edge of visible_distance: it may just have rolled out of it
+])
+def test_ball_believed_inside_visible_distance_but_not_reported_is_lost(dist, near_report, lost):
+    """The server reports every object within visible_distance, as (B) outside the cone; a ball believed
+    there but absent from the see message is elsewhere, and the agent must not keep kicking it."""
+    from team.agent import view_of
+
+    wm = _origin_world()
+    wm.update_sense_body(_sb(1))
+    wm.me.x = wm.me.y = 0.0
+    wm.me.neck = 0.0
+    wm.update_see(m.See(1, [], [], [], None, [], [m.SeenUnknown("B", dist, 180.0)]))
+    assert wm.ball_conf >= 0.9 and wm.ball_dist == pytest.approx(dist, abs=0.05)
+    wm.update_sense_body(_sb(2))
+    wm.me.x = wm.me.y = 0.0
+    unknown = [m.SeenUnknown("B", dist, 180.0)] if near_report else []
+    wm.update_see(m.See(2, [], [], [], None, [], unknown))
+    if lost:
+        assert wm.ball_conf == 0.0 and view_of(wm).ball is None
+    else:
+        assert wm.ball_conf > 0.5 and view_of(wm).ball is not None

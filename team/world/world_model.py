@@ -23,6 +23,7 @@ from team.world.self_model import SelfModel
 
 log = logging.getLogger(__name__)
 
+NEAR_MARGIN = 0.5  # m inside visible_distance where a ball not reported cannot be (quantisation, own error)
 _BODY_CMDS = frozenset({"turn", "dash", "move", "kick", "tackle", "catch"})
 
 
@@ -242,13 +243,19 @@ class WorldModel:
                     self.ball.observe_near(c, me.x, me.y, head, u.dist, u.dir, svar)
                     near = True
             if not near and self.ball.known:
-                # Negative information: the believed ball lies well inside the cone but was not seen.
+                # Negative information: the believed ball lies well inside the cone, or inside
+                # visible_distance (where the server reports it as (B) in any direction), but was not seen.
+                # Without the second rule a player whose ball an unseen opponent had taken went on
+                # "kicking" it at his feet: 22 % of our kick decisions in a helios half had no ball there.
                 b = self.ball
-                rel = normalize_angle(math.degrees(math.atan2(b.y - me.y, b.x - me.x)) - head)
-                spread = 3.0 * b.pos_err + me.pos_err
-                margin = 5.0 + math.degrees(math.atan2(spread, max(self.ball_dist, 1.0)))
-                if abs(rel) < me.view_angle / 2.0 - margin:
-                    b.conf = min(b.conf, 0.1)
+                if self.ball_dist + me.pos_err < self._visible_distance - NEAR_MARGIN:
+                    b.conf = 0.0  # it is more than visible_distance away: our belief is simply wrong
+                else:
+                    rel = normalize_angle(math.degrees(math.atan2(b.y - me.y, b.x - me.x)) - head)
+                    spread = 3.0 * b.pos_err + me.pos_err
+                    margin = 5.0 + math.degrees(math.atan2(spread, max(self.ball_dist, 1.0)))
+                    if abs(rel) < me.view_angle / 2.0 - margin:
+                        b.conf = min(b.conf, 0.1)
         # (P): a player within visible_distance outside the view cone, side and number not shown. He is
         # usually the one about to tackle us from behind, so he is tracked like an unnamed (p).
         near_players = [m.SeenPlayer(None, None, False, u.dist, u.dir) for u in see.unknown if u.kind == "P"]
@@ -330,6 +337,10 @@ class WorldModel:
         except ValueError:
             log.warning("note_commands: unparsable command text %r", text)
         self.me.pending = pend
+
+    @property
+    def _visible_distance(self) -> float:
+        return float(getattr(self.server, "visible_distance", 3.0)) if self.server is not None else 3.0
 
     # ---- read-only view -----------------------------------------------------------------
     @property
