@@ -58,8 +58,12 @@ def test_300_cycle_synch_match_has_a_body_command_in_99_percent_of_player_cycles
     # the INFO decision lines of this real match match the server's own kick log (calibrate_actions' input)
     r = outcomes.match_directory(logs)
     c = r.counts
-    assert c.decisions == c.samples + c.unmatched + c.no_touch + c.mode_change + c.multi_kick + c.bad_p
+    assert c.decisions == (c.samples + c.unmatched + c.no_ball + c.no_touch + c.mode_change + c.multi_kick
+                           + c.bad_p)
     assert c.samples > 0 and c.unmatched <= c.decisions // 10, c.line()
+    # and our players kick only balls that are really there (before the world model's visible_distance rule
+    # 12-22 % of kick decisions had the real ball out of reach; after it 0-1 %)
+    assert c.no_ball <= max(2, c.decisions // 20), c.line()
     assert {s.kind for s in r.samples} <= {"pass", "through", "dribble", "shoot", "clear", "hold"}
 
 

@@ -124,7 +124,17 @@ def _run(kind: str, contacts: list[oc.Command], frames: dict[int, oc.Frame]) -> 
     kicks = [(c.time, c.text) for c in contacts if (c.team, c.unum) == (US, 7) and c.text.startswith("(kick")]
     matched = oc.match_decisions([d], kicks)
     assert matched == [(d, 100)]
-    return oc.outcomes(matched, oc.find_touches(contacts, frames, SIDES), frames, US)
+    return oc.outcomes(matched, oc.find_touches(contacts, frames, SIDES), frames, US, SIDES[US])
+
+
+@pytest.mark.parametrize(("kicker_x", "used"), [(0.5, True), (1.25, True), (1.35, False), (14.0, False)])
+def test_decision_without_the_ball_in_reach_is_counted_apart(kicker_x: float, used: bool) -> None:
+    """A kick decision made with the real ball out of reach is a world-model error, not an outcome."""
+    frames = _frames(10, {100: {("l", 7): (kicker_x, 0.0)}, 104: {("r", 3): (0.0, 1.0)}})
+    contacts = [oc.Command(100, US, 7, KICK), oc.Command(104, THEM, 3, "(kick 20 0)")]
+    r = _run("pass", contacts, frames)
+    assert (len(r.samples), r.counts.no_ball) == ((1, 0) if used else (0, 1))
+    assert r.counts.decisions == 1
 
 
 def test_opponent_touch_next_is_not_kept() -> None:

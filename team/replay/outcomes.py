@@ -99,6 +99,7 @@ class Counts:
 
     decisions: int = 0  # play_on kick decisions in the player logs
     unmatched: int = 0  # no identical kick command found in the rcl
+    no_ball: int = 0  # the kicker was not within TOUCH_RADIUS of the real ball (a world-model error)
     no_touch: int = 0  # nobody touched the ball afterwards
     mode_change: int = 0  # the play mode left play_on before the next touch
     multi_kick: int = 0  # intermediate kick of a multi-kick shot
@@ -113,8 +114,8 @@ class Counts:
     def line(self) -> str:
         """One summary line."""
         return (f"{self.decisions} kick decisions: {self.samples} used, {self.unmatched} unmatched in the "
-                f"rcl, {self.mode_change} mode change, {self.multi_kick} multi-kick shot, {self.no_touch} "
-                f"no later touch, {self.bad_p} bad p")
+                f"rcl, {self.no_ball} without the ball in reach, {self.mode_change} mode change, "
+                f"{self.multi_kick} multi-kick shot, {self.no_touch} no later touch, {self.bad_p} bad p")
 
 
 @dataclass(frozen=True)
@@ -206,12 +207,13 @@ def find_touches(commands: Iterable[Command], frames: Mapping[int, Frame], sides
 
 
 def outcomes(matched: Iterable[tuple[Decision, int | None]], touches: Sequence[Touch],
-             frames: Mapping[int, Frame], team: str) -> MatchResult:
+             frames: Mapping[int, Frame], team: str, side: str | None = None) -> MatchResult:
     """Outcome of each matched decision of `team`: the next touch after its cycle (see the module doc).
 
     When both teams touch in that cycle the opponent's touch counts (contested: not kept). Skipped:
-    unmatched decisions, no later touch, a frame after the kick cycle up to the touch cycle not in play_on,
-    and a shooter touching again within MULTI_KICK_GAP cycles (the shot is still being taken).
+    unmatched decisions, decisions whose kicker was not within TOUCH_RADIUS of the ball (needs the team's
+    `side`; the player believed he had a ball he had not), no later touch, a frame after the kick cycle up
+    to the touch cycle not in play_on, and a shooter touching again within MULTI_KICK_GAP cycles.
     """
     times = [t.time for t in touches]
     res = MatchResult()
@@ -220,6 +222,11 @@ def outcomes(matched: Iterable[tuple[Decision, int | None]], touches: Sequence[T
         c.decisions += 1
         if t is None:
             c.unmatched += 1
+            continue
+        f0 = frames.get(t)
+        xy = f0.players.get((side, d.unum)) if f0 is not None and side is not None else None
+        if xy is not None and math.hypot(xy[0] - f0.ball[0], xy[1] - f0.ball[1]) >= TOUCH_RADIUS:
+            c.no_ball += 1
             continue
         i = _first_after(times, t)
         if i is None:
@@ -426,7 +433,7 @@ def match_directory(directory: str | Path, team: str = "DelaunayFC") -> MatchRes
     result = MatchResult()
     for unum, ds in decisions.items():
         matched = match_decisions([x for x in ds if is_kick_decision(x)], kicks.get(unum, []))
-        r = outcomes(matched, touches, frames, team)
+        r = outcomes(matched, touches, frames, team, sides[team])
         result.samples.extend(r.samples)
         result.counts.add(r.counts)
     log.info("%s: %s", d, result.counts.line())
