@@ -5,7 +5,9 @@ Each goal is traced back to its shot (the last kick before the score changed: th
 conceding goalie's state in the kick's show is replayed through our goalie's own stopping model
 (team.behaviors.goalie.block_dash, doc physics) on the ball's real path: could he have stopped it from
 where he was, and from his guard point at rest facing the ball? Session 4 found with it that from the real
-state 1 of 65 helios goals was stoppable (the goalie stood too far out, off his point).
+state 1 of 65 helios goals was stoppable (the goalie stood too far out, off his point). It also counts the
+field players goal-side of the ball at the kick (nearer the goal centre than the ball): session 5 found 0.4
+on average before helios' goals (our markers had stepped out to helios' midfielders).
 """
 
 from __future__ import annotations
@@ -40,6 +42,7 @@ class GoalRow:
     guard: tuple[float, float]
     closest: float  # m: nearest the ball came to the goalie on its way in
     defender: float  # m: the conceding side's nearest field player to the ball at the kick
+    goal_side: int  # the conceding side's field players nearer their goal centre than the ball at the kick
     stoppable_real: bool  # block_dash from the goalie's real position, velocity and body
     stoppable_guard: bool  # ... from his guard point, at rest, facing the ball
 
@@ -86,8 +89,11 @@ def _shot_row(frames: dict[int, ShowFrame], goal_time: int, side: str) -> GoalRo
     rows = [slot_index(side, u) for u in range(2, 12)]
     pos = f.pos[rows]
     defender = float(np.min(np.hypot(pos[:, 0] - f.ball[0], pos[:, 1] - f.ball[1])))
-    return GoalRow(goal_time, kick, (bx, by), math.hypot(vx, vy), (kx, ky), guard, closest, defender, real,
-                   at_guard)
+    gx = -52.5 * m  # the conceding goal's centre in the rcg's frame
+    ball_d = math.hypot(f.ball[0] - gx, f.ball[1])
+    goal_side = int(np.sum(np.hypot(pos[:, 0] - gx, pos[:, 1]) < ball_d))
+    return GoalRow(goal_time, kick, (bx, by), math.hypot(vx, vy), (kx, ky), guard, closest, defender,
+                   goal_side, real, at_guard)
 
 
 def goal_report(rcg: str | Path, side: str = "l") -> list[GoalRow]:
@@ -129,8 +135,8 @@ def _line(name: str, r: GoalRow) -> str:
     return (f"{name} goal {r.time}: shot at {r.shot_time} from ({r.shot[0]:.1f}, {r.shot[1]:.1f}), "
             f"{r.distance:.1f} m, {r.speed:.2f} m/cycle | goalie ({r.keeper[0]:.1f}, {r.keeper[1]:.1f}), "
             f"{math.dist(r.keeper, r.guard):.2f} m off his guard point, the ball passed {r.closest:.2f} m "
-            f"from him | nearest defender {r.defender:.1f} m | stoppable: from his state "
-            f"{_yes(r.stoppable_real)}, from the guard point {_yes(r.stoppable_guard)}")
+            f"from him | nearest defender {r.defender:.1f} m, {r.goal_side} goal-side | stoppable: from his "
+            f"state {_yes(r.stoppable_real)}, from the guard point {_yes(r.stoppable_guard)}")
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -157,7 +163,8 @@ def main(argv: list[str] | None = None) -> int:
     print(f"{n} goals in {len(paths)} log(s): median shot distance {med:.1f} m; stoppable (block_dash) "
           f"from the goalie's state {sum(r.stoppable_real for r in rows)}, from his guard point "
           f"{sum(r.stoppable_guard for r in rows)}; median nearest defender "
-          f"{sorted(r.defender for r in rows)[n // 2]:.1f} m")
+          f"{sorted(r.defender for r in rows)[n // 2]:.1f} m; field players goal-side of the ball at the "
+          f"shot: {sum(r.goal_side for r in rows) / n:.1f} on average")
     return 0
 
 

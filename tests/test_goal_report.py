@@ -34,6 +34,10 @@ def test_each_conceded_goal_is_traced_to_a_shot_on_target(shared_dir: Path) -> N
         dx, dy = b.ball[0] - a.ball[0], b.ball[1] - a.ball[1]
         assert dx < 0.0 and abs(a.ball[1] + dy / dx * (-52.5 - a.ball[0])) < 7.01 + 0.5
         assert r.closest >= 0.0 and math.isfinite(r.defender)
+        # goal-side count by brute force over the left side's field players (slots 1..10 of the show)
+        d_ball = math.hypot(a.ball[0] + 52.5, a.ball[1])
+        brute = sum(math.hypot(a.pos[i][0] + 52.5, a.pos[i][1]) < d_ball for i in range(1, 11))
+        assert r.goal_side == brute and 0 <= r.goal_side <= 10
 
 
 def test_bad_input_is_one_line_and_exit_code_2(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
