@@ -43,6 +43,7 @@ SAMPLE_Y = (0.0, 10.0, 20.16, 34.0)
 EXTRA_BALLS = ((-41.5, 0.0), (41.5, 0.0), (-47.0, 9.16), (47.0, 9.16))  # penalty spots, goal-area corners
 
 GOAL_X = -52.5
+LOW_BLOCK_X = -46.5  # the back line with the ball 38 m or less from our goal line
 HALF_W = 34.0
 
 
@@ -100,6 +101,10 @@ def positions(bx: float, by: float, style: Style) -> list[tuple[float, float]]:
     dl = clamp(0.55 * bx - 13.0 + style.push, -47.0, 6.0 + style.push)
     if style.goal_side:
         dl = max(-47.0, min(dl, bx - 4.0))
+        # a low block once the ball is at our box: the back line drops to the goal area (helios shot from
+        # 9-12 m with our centre backs level with the shooter; from further out our goalie covers the mouth)
+        low = clamp((-bx - 28.0) / 10.0, 0.0, 1.0)
+        dl = dl * (1.0 - low) + LOW_BLOCK_X * low
     ml = max(clamp(0.7 * bx - 2.0 + style.push, -38.0, 36.0), dl + style.gap - 4.0 * defend)
     fl = max(clamp(0.75 * bx + 8.0 + style.push, -14.0, 44.0), ml + 5.0)
     # narrower near either box, wider in attack; everybody slides towards the ball's side
