@@ -1,9 +1,10 @@
 """Generate Delaunay FC's own formation files in conf/formations/ from a hand-designed rule set.
 
 A 1-4-3-3 whose three lines (defence, midfield, attack) follow the ball in x, shift towards it in
-y and narrow when it is deep in either penalty area; the goalie stands on the line from the goal
-centre to the ball. Samples are computed for balls with y >= 0 and mirrored (pairs swap, y flips),
-so every file is exactly symmetric. Run: ``python scripts/make_formations.py [--out DIR]``.
+y and narrow when it is deep in either penalty area (at ours the back line drops into the goal area);
+the goalie stands on the line from the goal centre to the ball. Samples are computed for balls with
+y >= 0 and mirrored (pairs swap, y flips), so every file is exactly symmetric.
+Run: ``python scripts/make_formations.py [--out DIR]``.
 """
 
 from __future__ import annotations
@@ -43,7 +44,7 @@ SAMPLE_Y = (0.0, 10.0, 20.16, 34.0)
 EXTRA_BALLS = ((-41.5, 0.0), (41.5, 0.0), (-47.0, 9.16), (47.0, 9.16))  # penalty spots, goal-area corners
 
 GOAL_X = -52.5
-LOW_BLOCK_X = -46.5  # the back line with the ball 38 m or less from our goal line
+LOW_BLOCK_X = -46.5  # the back line with the ball behind x = -38 (sliding there from x = -28)
 HALF_W = 34.0
 
 
