@@ -1,10 +1,9 @@
 """Generate Delaunay FC's own formation files in conf/formations/ from a hand-designed rule set.
 
 A 1-4-3-3 whose three lines (defence, midfield, attack) follow the ball in x, shift towards it in
-y and narrow when it is deep in either penalty area (at ours the back line drops into the goal area);
-the goalie stands on the line from the goal centre to the ball. Samples are computed for balls with
-y >= 0 and mirrored (pairs swap, y flips), so every file is exactly symmetric.
-Run: ``python scripts/make_formations.py [--out DIR]``.
+y and narrow when it is deep in either penalty area; the goalie stands on the line from the goal
+centre to the ball. Samples are computed for balls with y >= 0 and mirrored (pairs swap, y flips),
+so every file is exactly symmetric. Run: ``python scripts/make_formations.py [--out DIR]``.
 """
 
 from __future__ import annotations
@@ -44,7 +43,6 @@ SAMPLE_Y = (0.0, 10.0, 20.16, 34.0)
 EXTRA_BALLS = ((-41.5, 0.0), (41.5, 0.0), (-47.0, 9.16), (47.0, 9.16))  # penalty spots, goal-area corners
 
 GOAL_X = -52.5
-LOW_BLOCK_X = -46.5  # the back line with the ball behind x = -38 (sliding there from x = -28)
 HALF_W = 34.0
 
 
@@ -102,10 +100,6 @@ def positions(bx: float, by: float, style: Style) -> list[tuple[float, float]]:
     dl = clamp(0.55 * bx - 13.0 + style.push, -47.0, 6.0 + style.push)
     if style.goal_side:
         dl = max(-47.0, min(dl, bx - 4.0))
-        # a low block once the ball is at our box: the back line drops to the goal area (helios shot from
-        # 9-12 m with our centre backs level with the shooter; from further out our goalie covers the mouth)
-        low = clamp((-bx - 28.0) / 10.0, 0.0, 1.0)
-        dl = dl * (1.0 - low) + LOW_BLOCK_X * low
     ml = max(clamp(0.7 * bx - 2.0 + style.push, -38.0, 36.0), dl + style.gap - 4.0 * defend)
     fl = max(clamp(0.75 * bx + 8.0 + style.push, -14.0, 44.0), ml + 5.0)
     # narrower near either box, wider in attack; everybody slides towards the ball's side

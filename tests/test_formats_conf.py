@@ -74,8 +74,6 @@ def test_shape_rules_hold_in_every_sample(dyn) -> None:  # type: ignore[no-untyp
             assert abs(v[0] * w[1] - v[1] * w[0]) / np.hypot(*v) <= 0.05, b
         if b[0] < 0.0 and dyn.name not in OUR_RESTARTS:  # defenders goal-side of a ball in our half
             assert p[types == "DF", 0].max() < b[0] or b[0] <= -47.0, b
-        if b[0] <= -38.0 and dyn.name not in OUR_RESTARTS:  # low block: centre backs in the goal area
-            assert p[1:3, 0].max() <= -46.0, b
 
 
 def test_styles_differ_in_depth() -> None:
