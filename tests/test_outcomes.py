@@ -232,5 +232,3 @@ def test_cli_bad_input_exits_2(tmp_path: Path, capsys: pytest.CaptureFixture[str
     assert len(err.splitlines()) == 1 and "no such directory" in err and "Traceback" not in err
     assert cli.main([str(tmp_path)]) == 2
     assert "no .rcg file" in capsys.readouterr().err
-
-
