@@ -131,8 +131,7 @@ def on_the_line(tx: float, ty: float, opps: Sequence[Any], ball_x: float,
                 gap: float = FORWARD_LINE_GAP) -> tuple[float, float]:
     """A forward's waiting target pushed up to ``gap`` m behind our offside line (never pulled back): from
     there a through ball behind their defence is on, and their back line is pushed towards its goal."""
-    line = offside_line_for_us([o.x for o in opps if o.conf >= MIN_CONF], ball_x)
-    return (max(tx, line - gap), ty)
+    return (max(tx, our_offside_line(opps, ball_x) - gap), ty)
 
 
 def goal_side(x: float, y: float, ball: tuple[float, float]) -> bool:
@@ -147,8 +146,12 @@ def goal_side(x: float, y: float, ball: tuple[float, float]) -> bool:
 
 def offside_cap(tx: float, ty: float, opps: Sequence[Any], ball_x: float) -> tuple[float, float]:
     """A waiting target moved back behind our offside line (from the opponents we know and the ball)."""
-    line = offside_line_for_us([o.x for o in opps if o.conf >= MIN_CONF], ball_x)
-    return cap_at_offside(tx, ty, line, OFFSIDE_MARGIN)
+    return cap_at_offside(tx, ty, our_offside_line(opps, ball_x), OFFSIDE_MARGIN)
+
+
+def our_offside_line(opps: Sequence[Any], ball_x: float) -> float:
+    """The offside line our attackers must stay behind, from the opponents known well enough and the ball."""
+    return offside_line_for_us([o.x for o in opps if o.conf >= MIN_CONF], ball_x)
 
 
 def assign_marks(targets: Sequence[tuple[float, float]], markers: Sequence[int], opps: Sequence[Any],
