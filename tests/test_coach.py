@@ -159,6 +159,13 @@ class FakeCoachPort:
     def say(self, text: str) -> None:
         self._send(text)
 
+    def wait_for(self, text: str, timeout: float = 2.0) -> list[str]:
+        """All datagrams received once `text` is among them (the reader thread may lag the coach's exit)."""
+        deadline = time.monotonic() + timeout
+        while text not in self.received and time.monotonic() < deadline:
+            time.sleep(0.02)
+        return list(self.received)
+
     def close(self) -> None:
         self.stop.set()
         self.thread.join(2)
@@ -221,7 +228,7 @@ def test_coach_assigns_every_player_and_leaves_at_time_over(
         fake.say("(hear 30 referee time_over)")
         _, err = proc.communicate(timeout=10)
         assert proc.returncode == 0, err
-        assert fake.received[-1] == "(bye)"
+        assert fake.wait_for("(bye)")[-1] == "(bye)"
         assert "refused" not in err and "WARNING" not in err, err
     finally:
         if proc.poll() is None:
@@ -239,7 +246,7 @@ def test_coach_does_not_substitute_a_running_game(shared_dir: Path) -> None:
         fake.say("(hear 3000 referee time_over)")
         proc.communicate(timeout=10)
         assert proc.returncode == 0
-        assert not any(c.startswith("(change_player_type") for c in fake.received)
+        assert not any(c.startswith("(change_player_type") for c in fake.wait_for("(bye)"))
     finally:
         if proc.poll() is None:
             proc.kill()
