@@ -29,10 +29,12 @@ from team.geometry import DEG, RAD, clamp, normalize_angle
 from team.landmarks import GOAL_HALF_WIDTH
 from team.skills.move_to import move_to
 from team.tactics.snapshot import Action, PlayerInfo
+from team.world.last_kick import KICK_SAY, MATE_REACH, OURS, SELF, LastKick, kicker_of_jump
 
 log = logging.getLogger(__name__)
 
 BALL_DECAY = 0.94
+JUMP_SPEED = 0.3  # m/cycle: a change of the ball velocity this large (beyond its decay) is somebody's touch
 GOAL_LINE_X = 52.5
 PREDICT_CYCLES = 3  # how far ahead the ball is extrapolated for positioning
 ARRIVE_TOLERANCE = 0.7  # m: move_to's "arrived" radius
@@ -119,6 +121,8 @@ class View(NamedTuple):
     types: Mapping[int, BodyParams] | None = None  # all known player types by id (None: own type only)
     ptype: int = 0  # own player type id
     mate_types: Mapping[int, int] | None = None  # teammates' type ids by unum (change_player_type)
+    time: int = 0  # game time (cycle) of this view
+    mate_kick_time: int = -1  # game time of the latest teammate's kick announcement (team.world.last_kick)
 
 
 UNKNOWN_NEAR = 4.0  # m: unnamed players this near count as opponents (see _opponents_of)
@@ -151,6 +155,7 @@ def view_of(world: Any) -> View:
         _infos(world.teammates, mates), _infos(_opponents_of(world)), world.view_width, world.ball_seen_ago,
         float(getattr(world, "capacity", 1e9)), _half_left(world),
         getattr(world, "type_params", None), int(getattr(world.me, "type_id", 0)), mates,
+        int(world.time), int(getattr(world, "mate_kick_time", -1)),
     )  # fmt: skip
 
 
@@ -332,7 +337,8 @@ class Agent:
         self._catch_ban = 0  # cycles left of the catch ban
         self._goalie_ball = False  # the current free kick follows our goalie's catch
         self._catch_moved = False  # ... and the goalie has moved with the ball to his kick spot
-        self._last_touch_ours = False  # the last kick we saw was made by a teammate (back-pass rule)
+        self._kicks = LastKick()  # the kickers since the last stoppage, for the back-pass rule (goalie)
+        self._mate_kick_seen = -1  # the latest teammate announcement already recorded in _kicks
         self._prev_ball_vel = (0.0, 0.0)
         self._prev_ball_pos: tuple[float, float] | None = None
         self._kick_pred: tuple[tuple[float, float], tuple[float, float]] | None = None
@@ -341,6 +347,7 @@ class Agent:
         self._follow_until = -1  # after a dribble kick: run after the ball until this cycle
         self._watch: tuple[float, float] | None = None  # this cycle's marked opponent (the neck looks too)
         self._kick_pred_age = 0
+        self._own_kick_time = -10  # game time of our last kick or tackle (goalie's back-pass state)
         self._cycle = 0
         self.last_action = ""  # short tag of the last decision (logs and tests)
         self.last_target = (0.0, 0.0)  # where the last positioning decision went
@@ -459,6 +466,8 @@ class Agent:
                 self._goalie_ball = True
             self._catch_moved = False
             self._mode, self._mode_age = v.play_mode, 0
+            if v.play_mode != "play_on":
+                self._kicks.reset()  # the server forgets the kickers at every stoppage
         else:
             self._mode_age += 1
         kind, ours = mode_kind(v.play_mode, v.side)
@@ -473,7 +482,8 @@ class Agent:
             self._moves_pending = 0
             body_cmd = self._play(v, ball)
             body_after = self._body_after(v, body_cmd)
-        self._track_touch(v)
+        if self.goalie:
+            self._track_kicks(v, body_cmd)
         if body_cmd.startswith("(kick ") and v.ball is not None:
             self._kick_pred = wb.kick_effect(v.x, v.y, v.body, v.ball, v.ball_vel, body_cmd, self._p)
             self._kick_pred_age = 0
@@ -482,6 +492,8 @@ class Agent:
             log.debug("%s %s pos (%.1f, %.1f) ball %s: %s %s", v.play_mode, self.unum, v.x, v.y, where,
                       self.last_action, body_cmd)
         out = [body_cmd]
+        if not self.goalie and (body_cmd.startswith("(kick") or body_cmd.startswith("(tackle")):
+            out.append(f"(say {KICK_SAY})")  # our goalie must not catch what we kicked (back-pass rule)
         neck = self._neck(v, body_after)
         if neck is not None:
             out.append(neck)
@@ -571,24 +583,27 @@ class Agent:
             return self._turn_to(v, ball[0], ball[1])[0]
         return cmd
 
-    def _track_touch(self, v: View) -> None:
-        """Remember whether the last kick (a jump of the ball velocity) came from a teammate (back-pass):
-        the nearest player to where the ball was when its velocity changed."""
-        if v.ball is None:
-            return
-        pvx, pvy = self._prev_ball_vel
-        prev = self._prev_ball_pos
-        self._prev_ball_vel, self._prev_ball_pos = v.ball_vel, v.ball
-        ex, ey = pvx * BALL_DECAY, pvy * BALL_DECAY
-        if prev is None or math.hypot(v.ball_vel[0] - ex, v.ball_vel[1] - ey) < 0.3:
-            return
-        bx, by = prev
-        best_mate = min((math.hypot(t.x - bx, t.y - by) for t in v.teammates), default=math.inf)
-        best_opp = min((math.hypot(t.x - bx, t.y - by) for t in v.opponents), default=math.inf)
-        if self.goalie and math.hypot(v.x - bx, v.y - by) < 2.0:
-            self._last_touch_ours = False  # our own touch (a punch or a kick)
-        else:
-            self._last_touch_ours = best_mate < best_opp and best_mate < 3.0
+    def _track_kicks(self, v: View, body_cmd: str) -> None:
+        """Keep the back-pass state of the server (team.world.last_kick): teammates' announced kicks, jumps of
+        the ball velocity next to an opponent, and our own kicks (sent with the ball within reach)."""
+        if v.mate_kick_time > self._mate_kick_seen:
+            self._mate_kick_seen = v.mate_kick_time
+            self._kicks.kicked(OURS, v.mate_kick_time)
+        if v.ball is not None:
+            pvx, pvy = self._prev_ball_vel
+            prev = self._prev_ball_pos
+            self._prev_ball_vel, self._prev_ball_pos = v.ball_vel, v.ball
+            jump = prev is not None and math.hypot(v.ball_vel[0] - pvx * BALL_DECAY,
+                                                    v.ball_vel[1] - pvy * BALL_DECAY) >= JUMP_SPEED
+            if jump and self._own_kick_time != v.time - 1:
+                who = kicker_of_jump(prev, math.hypot(*v.ball_vel), [(t.x, t.y) for t in v.teammates],
+                                     [(o.x, o.y) for o in v.opponents])
+                if who is not None:
+                    self._kicks.kicked(who, v.time - 1)
+        kicking = body_cmd.startswith("(kick") or body_cmd.startswith("(tackle")
+        if kicking and v.ball is not None and math.hypot(v.ball[0] - v.x, v.ball[1] - v.y) <= MATE_REACH:
+            self._own_kick_time = v.time
+            self._kicks.kicked(SELF, v.time)
 
     def _play(self, v: View, ball: tuple[float, float]) -> str:
         base, ours = sit.split(v.play_mode, v.side)
@@ -616,7 +631,7 @@ class Agent:
         if kind == "penalty":
             return self._penalty(v, ball, base, ours, dist, mode)
         # the goalie catches in play_on
-        if self.goalie and kind == "play" and self._catch_ban == 0 and not self._last_touch_ours \
+        if self.goalie and kind == "play" and self._catch_ban == 0 and self._kicks.catch_allowed() \
                 and gk.in_our_area(ball[0], ball[1], 0.3):  # fmt: skip
             d = gk.catch_dir(v.x, v.y, v.body, ball)
             if d is not None:

@@ -17,6 +17,7 @@ from team.landmarks import angle_from_absolute, from_absolute, landmarks_for_sid
 from team.params import PlayerType, ServerParams
 from team.world.ball import BallModel
 from team.world.game import GameState
+from team.world.last_kick import KICK_SAY
 from team.world.localization import head_from_line, localize
 from team.world.players import PlayersModel, PlayerTrack
 from team.world.self_model import SelfModel
@@ -92,6 +93,7 @@ class WorldModel:
         self.unum = unum
         self.cycle = 0  # sense_body counter: advances also while the server clock stands
         self.heard: list[m.Hear] = []
+        self.mate_kick_time = -1  # game time of the latest teammate's kick announcement (back-pass rule)
         self._set_side(side)
 
     # ---- configuration ------------------------------------------------------------------
@@ -274,6 +276,8 @@ class WorldModel:
             elif self.game.dead_ball:
                 self.ball.stop()
         else:
+            if h.sender == "our" and h.message == KICK_SAY and h.unum != self.unum:
+                self.mate_kick_time = max(self.mate_kick_time, h.time)
             self.heard.append(h)
 
     def update_fullstate(self, fs: m.FullState) -> None:

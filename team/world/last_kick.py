@@ -1,0 +1,86 @@
+"""Who kicked the ball last, as the back-pass rule sees it: our goalie must never catch a back pass.
+
+rcssserver (CatchRef in referee.cpp) remembers the last two players who *kicked or tackled* the ball since the
+last stoppage; collisions do not count. A goalie's catch is a back pass (an indirect free kick for the other
+side in our box: 16 goals in 20 such cases in 38 halves against helios) when the last kicker was a teammate,
+or the goalie himself with no opponent's kick before him. Teammates announce their kicks with
+``(say KICK_SAY)``; opponents' kicks are seen as jumps of the ball velocity next to an opponent.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+KICK_SAY = "k"  # the say message of a teammate who has just kicked or tackled the ball
+OURS, THEIRS, SELF = "ours", "theirs", "self"
+
+MATE_REACH = 2.3  # m: a teammate this near the ball may have touched it (tackle_dist 2.0 plus noise)
+OPP_REACH = 1.6  # m: an opponent this near the ball (and no teammate) kicked it
+MIN_KICK_SPEED = 0.5  # m/cycle: slower after the jump is a collision or a stop, which the rule ignores
+
+
+_ORDER = {THEIRS: 0, OURS: 1, SELF: 1}  # within one cycle the server's order is unknown: ours counts as later
+
+
+@dataclass
+class LastKick:
+    """The kickers since the last stoppage, oldest first, as (time, who) with who in OURS, THEIRS, SELF."""
+
+    kicks: list[tuple[int, str]] = field(default_factory=list)
+    _cleared: int | None = None  # the last cycle in which both teams kicked (nobody is the kicker)
+
+    def reset(self) -> None:
+        """A stoppage (any play mode but play_on) forgets every kicker, as the server does."""
+        self.kicks.clear()
+        self._cleared = None
+
+    def kicked(self, who: str, time: int, exact: bool = True) -> None:
+        """Record a kick by `who` at cycle `time`, in time order (an announcement can arrive after a later
+        kick was seen). As in the server, the same player kicking again only moves his time, and kicks of
+        both teams in one cycle leave nobody as the kicker. With ``exact=False`` (kicks inferred from what
+        a player saw) such a clash counts as ours alone: the safe side for the goalie."""
+        clash = [k for k in self.kicks if k[0] == time and (k[1] == THEIRS) != (who == THEIRS)]
+        if clash and exact:
+            self.kicks = []
+            self._cleared = time
+            return
+        if clash:
+            if who == THEIRS:
+                return
+            self.kicks = [k for k in self.kicks if k not in clash]
+        if time == self._cleared and exact:
+            return
+        self.kicks.append((time, who))
+        self.kicks.sort(key=lambda k: (k[0], _ORDER[k[1]]))
+        merged: list[tuple[int, str]] = []
+        for t, w in self.kicks:
+            if merged and merged[-1][1] == w == SELF:
+                merged[-1] = (t, w)
+            else:
+                merged.append((t, w))
+        self.kicks = merged[-3:]
+
+    @property
+    def last(self) -> str | None:
+        """The last kicker, None when nobody kicked since the stoppage."""
+        return self.kicks[-1][1] if self.kicks else None
+
+    def catch_allowed(self) -> bool:
+        """True unless catching now would be a back pass: the last kicker was an opponent (or nobody kicked
+        since the stoppage), or it was our goalie right after an opponent."""
+        if not self.kicks or self.last == THEIRS:
+            return True
+        return self.last == SELF and len(self.kicks) >= 2 and self.kicks[-2][1] == THEIRS
+
+
+def kicker_of_jump(ball: tuple[float, float], speed_after: float, mates: list[tuple[float, float]],
+                   opps: list[tuple[float, float]]) -> str | None:
+    """Who made a jump of the ball velocity at `ball` (its position before): OURS when a teammate was within
+    reach (he may have tackled), THEIRS when only an opponent was and the ball left at kick speed, else None
+    (a collision, a post, noise: the rule ignores those)."""
+    bx, by = ball
+    if any((x - bx) ** 2 + (y - by) ** 2 < MATE_REACH**2 for x, y in mates):
+        return OURS
+    if speed_after >= MIN_KICK_SPEED and any((x - bx) ** 2 + (y - by) ** 2 < OPP_REACH**2 for x, y in opps):
+        return THEIRS
+    return None
