@@ -29,7 +29,7 @@ from team.geometry import DEG, RAD, clamp, normalize_angle
 from team.landmarks import GOAL_HALF_WIDTH
 from team.skills.move_to import move_to
 from team.tactics.snapshot import Action, PlayerInfo
-from team.world.last_kick import KICK_SAY, MATE_REACH, OURS, SELF, LastKick, kicker_of_jump
+from team.world.last_kick import KICK_REACH, KICK_SAY, OURS, SELF, LastKick, kicker_of_jump
 
 log = logging.getLogger(__name__)
 
@@ -588,7 +588,7 @@ class Agent:
         the ball velocity next to an opponent, and our own kicks (sent with the ball within reach)."""
         if v.mate_kick_time > self._mate_kick_seen:
             self._mate_kick_seen = v.mate_kick_time
-            self._kicks.kicked(OURS, v.mate_kick_time)
+            self._kicks.kicked(OURS, v.mate_kick_time, exact=False)
         if v.ball is not None:
             pvx, pvy = self._prev_ball_vel
             prev = self._prev_ball_pos
@@ -596,14 +596,13 @@ class Agent:
             jump = prev is not None and math.hypot(v.ball_vel[0] - pvx * BALL_DECAY,
                                                     v.ball_vel[1] - pvy * BALL_DECAY) >= JUMP_SPEED
             if jump and self._own_kick_time != v.time - 1:
-                who = kicker_of_jump(prev, math.hypot(*v.ball_vel), [(t.x, t.y) for t in v.teammates],
-                                     [(o.x, o.y) for o in v.opponents])
+                who = kicker_of_jump(prev, math.hypot(*v.ball_vel), [(o.x, o.y) for o in v.opponents])
                 if who is not None:
-                    self._kicks.kicked(who, v.time - 1)
+                    self._kicks.kicked(who, v.time - 1, exact=False)
         kicking = body_cmd.startswith("(kick") or body_cmd.startswith("(tackle")
-        if kicking and v.ball is not None and math.hypot(v.ball[0] - v.x, v.ball[1] - v.y) <= MATE_REACH:
+        if kicking and v.ball is not None and math.hypot(v.ball[0] - v.x, v.ball[1] - v.y) <= KICK_REACH:
             self._own_kick_time = v.time
-            self._kicks.kicked(SELF, v.time)
+            self._kicks.kicked(SELF, v.time, exact=False)
 
     def _play(self, v: View, ball: tuple[float, float]) -> str:
         base, ours = sit.split(v.play_mode, v.side)
@@ -631,9 +630,12 @@ class Agent:
         if kind == "penalty":
             return self._penalty(v, ball, base, ours, dist, mode)
         # the goalie catches in play_on
-        if self.goalie and kind == "play" and self._catch_ban == 0 and self._kicks.catch_allowed() \
-                and gk.in_our_area(ball[0], ball[1], 0.3):  # fmt: skip
+        if self.goalie and kind == "play" and self._catch_ban == 0 and gk.in_our_area(ball[0], ball[1], 0.3):
             d = gk.catch_dir(v.x, v.y, v.body, ball)
+            if d is not None and not self._kicks.catch_allowed():
+                log.info("%s %s at (%.1f, %.1f): no catch (back pass; kicks %s)", mode, self.unum, v.x, v.y,
+                         self._kicks.kicks)
+                d = None
             if d is not None:
                 self._catch_ban = gk.CATCH_BAN
                 self.last_action = "catch"

@@ -171,7 +171,7 @@ def test_goalie_does_not_catch_outside_its_area_or_after_a_teammates_pass() -> N
     cmds = a.decide_view(view(x=-30.0, y=0.0, ball=(-29.5, 0.0)))
     assert cmd_of(cmds)[0] != "catch"
     b = agent(1, goalie=True)
-    # a teammate at (-39.6, 0) kicks the resting ball towards the goalie; it rolls to him
+    # a teammate at (-39.6, 0) kicks the resting ball towards the goalie (and says so); it rolls to him
     team = (mate(2, -39.6, 0.0),)
     b.decide_view(view(x=-48.0, y=0.0, ball=(-40.0, 0.0), teammates=team))
     bx, vx = -40.0, -1.3
@@ -179,7 +179,8 @@ def test_goalie_does_not_catch_outside_its_area_or_after_a_teammates_pass() -> N
     while bx > -47.4:
         bx += vx
         vx *= 0.94
-        cmds = b.decide_view(view(x=-48.0, y=0.0, ball=(bx, 0.0), ball_vel=(vx, 0.0), teammates=team))
+        cmds = b.decide_view(view(x=-48.0, y=0.0, ball=(bx, 0.0), ball_vel=(vx, 0.0), teammates=team,
+                                  mate_kick_time=0))  # fmt: skip
         assert cmd_of(cmds)[0] != "catch", bx
     # the same ball kicked by an opponent is caught
     c = agent(1, goalie=True)

@@ -76,10 +76,18 @@ def test_inferred_clashes_count_as_ours_and_a_stoppage_forgets() -> None:
 
 def test_kicker_of_jump() -> None:
     ball = (-40.0, 0.0)
-    assert kicker_of_jump(ball, 2.0, [(-41.9, 0.5)], [(-40.3, 0.0)]) == OURS  # a teammate could have tackled
-    assert kicker_of_jump(ball, 2.0, [(-45.0, 0.0)], [(-40.3, 0.0)]) == THEIRS
-    assert kicker_of_jump(ball, 0.2, [], [(-40.3, 0.0)]) is None  # a bounce off him: not a kick
-    assert kicker_of_jump(ball, 2.0, [], [(-43.0, 0.0)]) is None  # nobody near: a post, noise
+    assert kicker_of_jump(ball, 2.0, [(-40.3, 0.0)]) == THEIRS
+    assert kicker_of_jump(ball, 0.2, [(-40.3, 0.0)]) is None  # a bounce off him: not a kick
+    assert kicker_of_jump(ball, 2.0, [(-43.0, 0.0)]) is None  # nobody near: a post, noise
+
+
+def test_goalie_catches_their_shot_next_to_our_defender() -> None:
+    """A teammate beside their shooter is no evidence of our kick (the first version refused these)."""
+    a = goalie()
+    a.decide_view(view(time=100, ball=(-40.0, 0.0), teammates=(PlayerInfo(2, -40.8, 0.5),),
+                       opponents=(PlayerInfo(9, -39.6, 0.0),)))  # fmt: skip
+    names = roll_in(a, 100, teammates=(PlayerInfo(2, -40.8, 0.5),), opponents=(PlayerInfo(9, -39.6, 0.0),))
+    assert any(n.startswith("(catch") for n in names)
 
 
 def view(**kw: object) -> View:

@@ -4,7 +4,8 @@ rcssserver (CatchRef in referee.cpp) remembers the last two players who *kicked 
 last stoppage; collisions do not count. A goalie's catch is a back pass (an indirect free kick for the other
 side in our box: 16 goals in 20 such cases in 38 halves against helios) when the last kicker was a teammate,
 or the goalie himself with no opponent's kick before him. Teammates announce their kicks with
-``(say KICK_SAY)``; opponents' kicks are seen as jumps of the ball velocity next to an opponent.
+``(say KICK_SAY)`` (heard within 50 m); opponents' kicks are seen as jumps of the ball velocity next to an
+opponent; the goalie knows his own.
 """
 
 from __future__ import annotations
@@ -14,7 +15,7 @@ from dataclasses import dataclass, field
 KICK_SAY = "k"  # the say message of a teammate who has just kicked or tackled the ball
 OURS, THEIRS, SELF = "ours", "theirs", "self"
 
-MATE_REACH = 2.3  # m: a teammate this near the ball may have touched it (tackle_dist 2.0 plus noise)
+KICK_REACH = 2.3  # m: our own kick or tackle command touches the ball at most this far (tackle_dist 2.0)
 OPP_REACH = 1.6  # m: an opponent this near the ball (and no teammate) kicked it
 MIN_KICK_SPEED = 0.5  # m/cycle: slower after the jump is a collision or a stop, which the rule ignores
 
@@ -73,14 +74,13 @@ class LastKick:
         return self.last == SELF and len(self.kicks) >= 2 and self.kicks[-2][1] == THEIRS
 
 
-def kicker_of_jump(ball: tuple[float, float], speed_after: float, mates: list[tuple[float, float]],
-                   opps: list[tuple[float, float]]) -> str | None:
-    """Who made a jump of the ball velocity at `ball` (its position before): OURS when a teammate was within
-    reach (he may have tackled), THEIRS when only an opponent was and the ball left at kick speed, else None
-    (a collision, a post, noise: the rule ignores those)."""
+def kicker_of_jump(ball: tuple[float, float], speed_after: float,
+                   opps: list[tuple[float, float]]) -> str | None:  # fmt: skip
+    """THEIRS when a jump of the ball velocity at `ball` (its position before) had an opponent within reach
+    and the ball left at kick speed, else None (a collision, a post, noise: the rule ignores those). Our own
+    kicks are known from the announcements alone: a teammate next to their dribbler is no evidence (the
+    goalie refused to catch helios' shots after such jumps)."""
     bx, by = ball
-    if any((x - bx) ** 2 + (y - by) ** 2 < MATE_REACH**2 for x, y in mates):
-        return OURS
     if speed_after >= MIN_KICK_SPEED and any((x - bx) ** 2 + (y - by) ** 2 < OPP_REACH**2 for x, y in opps):
         return THEIRS
     return None
