@@ -633,8 +633,8 @@ class Agent:
         if self.goalie and kind == "play" and self._catch_ban == 0 and gk.in_our_area(ball[0], ball[1], 0.3):
             d = gk.catch_dir(v.x, v.y, v.body, ball)
             if d is not None and not self._kicks.catch_allowed():
-                log.info("%s %s at (%.1f, %.1f): no catch (back pass; kicks %s)", mode, self.unum, v.x, v.y,
-                         self._kicks.kicks)
+                log.info("%s %s at (%.1f, %.1f) cycle %d: no catch (back pass; kicks %s)", mode, self.unum,
+                         v.x, v.y, v.time, self._kicks.kicks)  # fmt: skip
                 d = None
             if d is not None:
                 self._catch_ban = gk.CATCH_BAN

@@ -8,6 +8,7 @@ one cycle leave nobody; the goalie's own kick is fine only right after an oppone
 from __future__ import annotations
 
 import gzip
+import logging
 import re
 from pathlib import Path
 
@@ -16,7 +17,7 @@ import pytest
 
 from team.agent import Agent, View
 from team.messages import Hear
-from team.replay.backpass import catch_calls
+from team.replay.backpass import catch_calls, refusals
 from team.tactics.snapshot import PlayerInfo
 from team.world.last_kick import KICK_SAY, OURS, SELF, THEIRS, LastKick, kicker_of_jump
 from team.world.world_model import WorldModel
@@ -175,3 +176,16 @@ def test_the_rule_agrees_with_the_referee_in_a_real_game() -> None:
 def rcl_referee(path: Path) -> list[str]:
     with gzip.open(path, "rt", encoding="utf-8", errors="replace") as fh:
         return [line for line in fh if "(referee " in line]
+
+
+def test_a_refused_catch_is_logged_with_its_cycle(caplog: pytest.LogCaptureFixture, tmp_path: Path) -> None:
+    """The log line team.replay.backpass.refusals reads back (so that needless refusals can be counted)."""
+    a = goalie()
+    a.decide_view(view(time=100))
+    with caplog.at_level(logging.INFO, logger="team.agent"):
+        roll_in(a, 100, mate_kick_time=100)
+    log = tmp_path / "DelaunayFC-1.log"
+    log.write_text("".join(f"2026-12-13 12:00:00,000 DelaunayFC-1 INFO {r.name}: {r.getMessage()}\n"
+                           for r in caplog.records))  # fmt: skip
+    cycles = refusals(log)
+    assert cycles and all(101 <= t <= 110 for t in cycles)

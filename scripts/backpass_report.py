@@ -1,0 +1,89 @@
+"""Back-pass report: per match directory, the goalie catches the referee judged, back passes, whether the
+back-pass model (team.world.last_kick fed with the rcg's true kicks) agrees with every call, and how many
+catches our goalie refused that the server would have allowed.
+
+    python scripts/backpass_report.py /work/runs/NAME [/work/runs/NAME2 ...]
+
+A directory is one made by ``scripts/bench_play.py --log-dir`` (half*/ with one .rcg and .rcl each, players
+logged at INFO for the refusals) or one half's directory.
+"""
+
+from __future__ import annotations
+
+import argparse
+import re
+import sys
+from pathlib import Path
+
+from team.replay.backpass import catch_calls, needless_refusals, refusals
+from team.replay.rcg import LogError
+
+TEAM = "DelaunayFC"
+
+
+def halves(paths: list[str]) -> list[Path]:
+    """Every directory holding an .rcg among the given ones and their half*/ subdirectories."""
+    out: list[Path] = []
+    for p in map(Path, paths):
+        if not p.is_dir():
+            raise ValueError(f"{p}: not a directory")
+        found = sorted(d for d in [p, *p.glob("half*")] if d.is_dir() and _rcg_of(d) is not None)
+        if not found:
+            raise ValueError(f"{p}: no .rcg in it or in its half*/ directories")
+        out.extend(found)
+    return out
+
+
+def _rcg_of(d: Path) -> Path | None:
+    found = sorted([*d.glob("*.rcg"), *d.glob("*.rcg.gz")])
+    return found[0] if found else None
+
+
+def our_side(rcg: Path, team: str) -> str:
+    """'l' or 'r' from the server's log name ``STAMP-LEFT_SCORE-vs-RIGHT_SCORE.rcg[.gz]``."""
+    m = re.search(r"-(.+?)_\d+-vs-(.+?)_\d+\.rcg(\.gz)?$", rcg.name)
+    if m is None or team not in (m.group(1), m.group(2)):
+        raise ValueError(f"{rcg}: cannot tell which side {team} played from the file name")
+    return "l" if m.group(1) == team else "r"
+
+
+def report(d: Path, team: str = TEAM) -> tuple[int, int, int, int, int]:
+    """(our catches judged, our back passes, model disagreements, refusals, needless refusals)."""
+    rcg = _rcg_of(d)
+    assert rcg is not None
+    rcl = rcg.with_name(rcg.name.replace(".rcg", ".rcl"))
+    if not rcl.exists():
+        raise ValueError(f"{rcg}: no {rcl.name} beside it")
+    side = our_side(rcg, team)
+    calls = [c for c in catch_calls(rcg, rcl) if c.side == side]
+    wrong = sum(c.legal != c.predicted_legal for c in calls)
+    goalie_logs = [p for p in d.glob(f"{team}-*.log") if refusals(p)]
+    refused = [t for p in goalie_logs for t in refusals(p)]
+    needless = needless_refusals(rcg, refused, side) if refused else []
+    return len(calls), sum(not c.legal for c in calls), wrong, len(refused), len(needless)
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("dirs", nargs="+", metavar="DIR", help="a bench_play --log-dir directory or one half's")
+    ap.add_argument("--team", default=TEAM, help=f"our team name (default {TEAM})")
+    args = ap.parse_args(argv)
+    try:
+        dirs = halves(args.dirs)
+        total = [0] * 5
+        for d in dirs:
+            r = report(d, args.team)
+            total = [a + b for a, b in zip(total, r, strict=True)]
+            print(f"{d}: catches {r[0]} (back passes {r[1]}), model disagrees {r[2]}, refused {r[3]} "
+                  f"(needless {r[4]})")  # fmt: skip
+    except (ValueError, LogError, OSError) as e:
+        print(f"backpass_report: {e}", file=sys.stderr)
+        return 2
+    print(f"{len(dirs)} halves: our goalie's judged catches {total[0]}, back passes {total[1]} "
+          f"({total[1] / len(dirs):.2f} a half), model disagrees with the referee {total[2]} times; "
+          f"catches refused {total[3]}, needless {total[4]}")  # fmt: skip
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
