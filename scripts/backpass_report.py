@@ -35,7 +35,7 @@ def halves(paths: list[str]) -> list[Path]:
 
 
 def _rcg_of(d: Path) -> Path | None:
-    found = sorted([*d.glob("*.rcg"), *d.glob("*.rcg.gz")])
+    found = sorted(p for p in [*d.glob("*.rcg"), *d.glob("*.rcg.gz")] if not p.name.startswith("incomplete."))
     return found[0] if found else None
 
 

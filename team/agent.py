@@ -34,7 +34,7 @@ from team.world.last_kick import KICK_REACH, KICK_SAY, OURS, SELF, LastKick, kic
 log = logging.getLogger(__name__)
 
 BALL_DECAY = 0.94
-JUMP_SPEED = 0.3  # m/cycle: a change of the ball velocity this large (beyond its decay) is somebody's touch
+JUMP_SPEED = 0.5  # m/cycle: a change of the ball velocity this large (beyond its decay) is somebody's kick
 GOAL_LINE_X = 52.5
 PREDICT_CYCLES = 3  # how far ahead the ball is extrapolated for positioning
 ARRIVE_TOLERANCE = 0.7  # m: move_to's "arrived" radius
@@ -637,6 +637,8 @@ class Agent:
                          v.x, v.y, v.time, self._kicks.kicks)  # fmt: skip
                 d = None
             if d is not None:
+                log.info("%s %s at (%.1f, %.1f) cycle %d: catch (kicks %s)", mode, self.unum, v.x, v.y,
+                         v.time, self._kicks.kicks)  # fmt: skip
                 self._catch_ban = gk.CATCH_BAN
                 self.last_action = "catch"
                 return f"(catch {_fmt(d)})"

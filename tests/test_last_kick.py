@@ -73,6 +73,11 @@ def test_inferred_clashes_count_as_ours_and_a_stoppage_forgets() -> None:
     assert not lk.catch_allowed()
     lk.reset()
     assert lk.catch_allowed() and lk.last is None
+    # the ball model settling after our tackle looks like a kick by their dribbler next to it
+    assert not kicks((OURS, 563), (THEIRS, 564), exact=False).catch_allowed()
+    assert not kicks((OURS, 563), (THEIRS, 566), exact=False).catch_allowed()
+    assert kicks((OURS, 563), (THEIRS, 567), exact=False).catch_allowed()
+    assert kicks((OURS, 563), (THEIRS, 564)).catch_allowed()  # true kicks: theirs came last
 
 
 def test_kicker_of_jump() -> None:

@@ -16,7 +16,8 @@ KICK_SAY = "k"  # the say message of a teammate who has just kicked or tackled t
 OURS, THEIRS, SELF = "ours", "theirs", "self"
 
 KICK_REACH = 2.3  # m: our own kick or tackle command touches the ball at most this far (tackle_dist 2.0)
-OPP_REACH = 1.6  # m: an opponent this near the ball (and no teammate) kicked it
+OPP_REACH = 1.4  # m: an opponent this near the ball kicked it (kickable area about 1.1 m plus sight noise)
+SETTLE = 3  # cycles after our kick in which an inferred opponent's kick is taken for the ball model settling
 MIN_KICK_SPEED = 0.5  # m/cycle: slower after the jump is a collision or a stop, which the rule ignores
 
 
@@ -39,7 +40,13 @@ class LastKick:
         """Record a kick by `who` at cycle `time`, in time order (an announcement can arrive after a later
         kick was seen). As in the server, the same player kicking again only moves his time, and kicks of
         both teams in one cycle leave nobody as the kicker. With ``exact=False`` (kicks inferred from what
-        a player saw) such a clash counts as ours alone: the safe side for the goalie."""
+        a player saw) such a clash counts as ours alone, and so does an opponent's kick inferred within
+        SETTLE cycles after ours: the safe side for the goalie."""
+        settling = any(w != THEIRS and 0 <= time - t <= SETTLE for t, w in self.kicks)
+        if not exact and who == THEIRS and settling:
+            # after our kick the believed ball velocity is reset and re-estimated: that second "jump" next to
+            # their dribbler was taken for his kick and the goalie caught our tackle (a back pass)
+            return
         clash = [k for k in self.kicks if k[0] == time and (k[1] == THEIRS) != (who == THEIRS)]
         if clash and exact:
             self.kicks = []
