@@ -132,9 +132,10 @@ def sbsp_team(out_dir: Path, conf: Path = TEAM_CONF) -> Path:
     return team_yaml
 
 
-def play_half(cycles: int, log_dir: Path, opponent: str, player_log_level: str = "WARNING") -> Half:
+def play_half(cycles: int, log_dir: Path, opponent: str, player_log_level: str = "WARNING",
+              timeout: float | None = None) -> Half:  # fmt: skip
     """One half and its figures; `player_log_level` INFO makes our players log every with-ball decision
-    (what scripts/calibrate_actions.py reads)."""
+    (what scripts/calibrate_actions.py reads); `timeout` (s) ends a match that hangs."""
     from team.match import OUR_START, run_match
     from team.replay.stats import match_stats
 
@@ -145,7 +146,7 @@ def play_half(cycles: int, log_dir: Path, opponent: str, player_log_level: str =
     elif opponent == "sbsp":
         kw["right"], kw["right_name"] = f"{ours} --config {sbsp_team(log_dir / 'sbsp')}", "DelaunaySBSP"
     # generous: 22 players start up slowly on a loaded machine (a half beside two matches missed 120 s)
-    result = run_match(cycles, log_dir, synch=True, connect_timeout=300.0, **kw)
+    result = run_match(cycles, log_dir, synch=True, connect_timeout=300.0, timeout=timeout, **kw)
     h = Half(result.score_left, result.score_right, notes=list(result.notes))
     if result.rcg is not None:
         run, out = run_figures(result.rcg)
@@ -172,24 +173,35 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--log-dir", default=None, help="keep the logs here (default: a temporary directory)")
     p.add_argument("--player-log-level", default="WARNING", choices=("DEBUG", "INFO", "WARNING", "ERROR"),
                    help="our players' logging level (INFO: every with-ball decision, for calibrate_actions)")
+    p.add_argument("--half-timeout", type=float, default=None, metavar="S",
+                   help="seconds before a half counts as hung (default 0.4 s a cycle + 60: synch halves on a "
+                        "loaded machine ran past 0.15 s a cycle)")
     args = p.parse_args(argv)
     if args.halves < 1 or args.cycles < 100:
         print("bench_play: --halves must be >= 1 and --cycles >= 100", file=sys.stderr)
         return 2
+    if args.half_timeout is not None and args.half_timeout <= 0:
+        print(f"bench_play: --half-timeout must be > 0, got {args.half_timeout}", file=sys.stderr)
+        return 2
+    timeout = args.half_timeout if args.half_timeout is not None else 0.4 * args.cycles + 60.0
     if args.opponent == "helios" and not Path(HELIOS.split()[0]).is_file():
         print(f"bench_play: helios-base not found at {HELIOS.split()[0]}", file=sys.stderr)
         return 2
-    from team.match import MatchError
+    from team.match import MatchError, Terminated
 
     halves: list[Half] = []
     with tempfile.TemporaryDirectory(prefix="dfc-play-") as tmp:
         root = Path(args.log_dir or tmp)
         for i in range(args.halves):
             try:
-                h = play_half(args.cycles, root / f"half{i + 1}", args.opponent, args.player_log_level)
+                h = play_half(args.cycles, root / f"half{i + 1}", args.opponent, args.player_log_level,
+                              timeout)
             except MatchError as exc:
                 print(f"bench_play: half {i + 1}: {exc}", file=sys.stderr)
                 return 2
+            except (KeyboardInterrupt, Terminated):
+                print(f"bench_play: interrupted in half {i + 1}; all processes stopped", file=sys.stderr)
+                return 130
             halves.append(h)
             print(f"half {i + 1}: {h.ours}-{h.theirs}  shots {h.shots}-{h.their_shots} passes {h.passes}  "
                   f"field run min/mean "

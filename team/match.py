@@ -220,16 +220,16 @@ def connected_players(server: LocalServer) -> dict[str, int]:
     return counts
 
 
-class _Terminated(Exception):
+class Terminated(Exception):
     """SIGTERM arrived: unwind and clean up like on Ctrl-C."""
 
 
 @contextlib.contextmanager
 def _sigterm_as_exception() -> Iterator[None]:
-    """SIGTERM -> _Terminated and SIGINT -> KeyboardInterrupt (even if SIGINT was ignored at start-up)."""
+    """SIGTERM -> Terminated and SIGINT -> KeyboardInterrupt (even if SIGINT was ignored at start-up)."""
 
     def on_term(signum: int, frame: object) -> None:
-        raise _Terminated()
+        raise Terminated()
 
     def on_int(signum: int, frame: object) -> None:
         raise KeyboardInterrupt
@@ -470,7 +470,7 @@ def main(argv: list[str] | None = None) -> int:
     except MatchError as exc:
         print(f"team.match: {exc}", file=sys.stderr)
         return 2
-    except (KeyboardInterrupt, _Terminated):
+    except (KeyboardInterrupt, Terminated):
         print("team.match: interrupted; all processes stopped", file=sys.stderr)
         return 130
     print(result.summary())

@@ -1,10 +1,17 @@
-"""scripts/bench_play.py's SBSP variant of our team: every situation formation replaced by its SBSP fit."""
+"""scripts/bench_play.py: its SBSP variant of our team (every situation formation replaced by its SBSP fit),
+and how it stops when terminated."""
 
 from __future__ import annotations
 
+import signal
+import subprocess
+import sys
+import time
 from pathlib import Path
 
 import numpy as np
+import pytest
+from live_support import processes_mentioning
 from script_module import load_script
 
 import formations
@@ -44,3 +51,29 @@ def test_sbsp_variant_fits_every_situation_formation_by_least_squares(tmp_path: 
                 a = np.column_stack([np.ones_like(b), b])
                 (h, s), *_ = np.linalg.lstsq(a, players[:, k, axis], rcond=None)
                 assert abs(p.home[axis] - h) < 1e-3 and abs(p.attraction[axis] - s) < 1e-4, (situation, k)
+
+
+@pytest.mark.live
+def test_a_terminated_bench_says_so_in_one_line_and_stops_all(rcssserver: str, tmp_path: Path) -> None:
+    """SIGTERM during a half (a user stopping a long bench): exit 130, one stderr line, nothing left over."""
+    logs = tmp_path / "bench"
+    proc = subprocess.Popen(
+        [sys.executable, str(ROOT / "scripts" / "bench_play.py"), "--halves", "2", "--cycles", "3000",
+         "--log-dir", str(logs)],
+        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+    )  # fmt: skip
+    try:
+        out = logs / "half1" / "rcssserver.out"
+        deadline = time.monotonic() + 120
+        while time.monotonic() < deadline:
+            if out.exists() and "player (DelaunayFC 3) connected" in out.read_text():
+                break
+            time.sleep(0.1)
+        proc.send_signal(signal.SIGTERM)
+        _, err = proc.communicate(timeout=60)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+    assert proc.returncode == 130, err
+    assert err.strip().splitlines() == ["bench_play: interrupted in half 1; all processes stopped"]
+    assert processes_mentioning(str(logs)) == []
