@@ -492,14 +492,16 @@ class Agent:
             log.debug("%s %s pos (%.1f, %.1f) ball %s: %s %s", v.play_mode, self.unum, v.x, v.y, where,
                       self.last_action, body_cmd)
         out = [body_cmd]
-        if not self.goalie and (body_cmd.startswith("(kick") or body_cmd.startswith("(tackle")):
-            out.append(f"(say {KICK_SAY})")  # our goalie must not catch what we kicked (back-pass rule)
         neck = self._neck(v, body_after)
         if neck is not None:
             out.append(neck)
         view = self._view_cmd(v)
         if view is not None:
             out.append(view)
+        if not self.goalie and (body_cmd.startswith("(kick") or body_cmd.startswith("(tackle")):
+            # our goalie must not catch what we kicked (back-pass rule). Quoted: the server takes an unquoted
+            # say message to the end of the datagram, and the neck, view and (done) after it were lost
+            out.append(f'(say "{KICK_SAY}")')
         return out
 
     def _with_own_kick(self, v: View) -> View:

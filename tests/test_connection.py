@@ -295,3 +295,20 @@ def test_live_errors(live_server):
         for c in conns:
             c.bye()
             c.close()
+
+
+def test_an_unquoted_say_is_refused_before_it_swallows_the_commands_after_it(fake):
+    """rcssserver reads an unquoted say message to the end of the datagram (player.cpp): the neck and
+    (done) after it are lost. The quoted form goes out as it is."""
+    srv = fake()
+    conn = Connection("127.0.0.1", srv.port, "PyTeam", timeout=2)
+    try:
+        conn.connect()
+        with pytest.raises(ValueError, match="quoted"):
+            conn.send("(kick 50 0)", "(say k)", "(done)")
+        with pytest.raises(ValueError, match="quoted"):
+            conn.send('(say "a,b")')  # a comma is not in the server's character set
+        conn.send("(kick 50 0)", "(turn_neck 10)", '(say "k")', "(done)")
+        assert srv.wait_received(1)[0] == b'(kick 50 0)(turn_neck 10)(say "k")(done)\x00'
+    finally:
+        conn.close()

@@ -153,7 +153,7 @@ def test_field_players_announce_their_kicks() -> None:
     a = Agent({"before_kick_off": Linear(0.0), "normal": Linear()}, unum=5, goalie=False,
               positioning_only=False)  # fmt: skip
     cmds = a.decide_view(view(x=0.0, y=0.0, ball=(0.5, 0.0), time=10))
-    assert cmds[0].startswith("(kick") and f"(say {KICK_SAY})" in cmds
+    assert cmds[0].startswith("(kick") and f'(say "{KICK_SAY}")' == cmds[-1]
     cmds = a.decide_view(view(x=0.0, y=0.0, ball=(20.0, 0.0), time=11))
     assert not any(c.startswith("(say") for c in cmds)
 

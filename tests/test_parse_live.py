@@ -111,3 +111,65 @@ def test_live_older_protocols_parse(rcssserver, tmp_path, version):
         assert sb.change_focus_count == 0 and sb.focus_point_dist == 0.0
     see = kinds[m.See]
     assert isinstance(see, m.See) and len(see.flags) >= 5
+
+
+@pytest.mark.live
+def test_live_say_is_heard_by_a_teammate_and_the_commands_after_it_still_run(rcssserver, tmp_path):
+    """Our kick announcement ``(say "k")`` (team.world.last_kick) reaches a teammate as ``our UNUM "k"``, and
+    the turn_neck sent after it in the same datagram is executed (an unquoted say swallowed it)."""
+    port = free_udp_port_block(3)
+    args = [
+        f"server::port={port}", f"server::coach_port={port + 1}", f"server::olcoach_port={port + 2}",
+        "server::game_logging=false", "server::text_logging=false", "server::keepaway_logging=false",
+    ]  # fmt: skip
+    from team.world.last_kick import KICK_SAY
+
+    say = next(c for c in _kicker().decide_view(_kicking_view()) if c.startswith("(say"))
+    with (
+        LocalServer(rcssserver, args, port, str(tmp_path)),
+        Connection("127.0.0.1", port, "PyTeam") as a,
+        Connection("127.0.0.1", port, "PyTeam") as b,
+    ):
+        a.connect()
+        b.connect()
+        a.send("(move -10 0)")
+        b.send("(move -12 0)")
+        time.sleep(0.25)
+        a.send(say, "(turn_neck 30)")
+        heard, neck = None, None
+        deadline = time.monotonic() + 2.0
+        while time.monotonic() < deadline and (heard is None or neck is None):
+            for conn in (a, b):
+                text = conn.recv(0.05)
+                if text is None:
+                    continue
+                msg = parse(text)
+                if conn is b and isinstance(msg, m.Hear) and msg.sender == "our":
+                    heard = msg
+                if conn is a and isinstance(msg, m.SenseBody) and msg.turn_neck_count >= 1:
+                    neck = msg.head_angle
+                    assert msg.say_count == 1
+    assert heard is not None and (heard.unum, heard.message) == (a.unum, KICK_SAY)
+    assert neck is not None and abs(neck - 30) <= 1.0  # head_angle is truncated
+
+
+class _Still:
+    """A formation stand-in: everybody at the centre spot."""
+
+    def positions(self, ball):
+        import numpy as np
+
+        return np.zeros((11, 2))
+
+
+def _kicker():
+    from team.agent import Agent
+
+    return Agent({"before_kick_off": _Still(), "normal": _Still()}, unum=5, positioning_only=False)
+
+
+def _kicking_view():
+    """A field player with the ball at his feet: he kicks, so his commands carry the announcement."""
+    from team.agent import View
+
+    return View("play_on", "l", 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, (0.5, 0.0), (0.0, 0.0))
