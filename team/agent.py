@@ -29,11 +29,12 @@ from team.geometry import DEG, RAD, clamp, normalize_angle
 from team.landmarks import GOAL_HALF_WIDTH
 from team.skills.move_to import move_to
 from team.tactics.snapshot import Action, PlayerInfo
-from team.world.last_kick import KICK_REACH, KICK_SAY, OURS, SELF, LastKick, kicker_of_jump
+from team.world.last_kick import KICK_SAY, OURS, SELF, LastKick, kicker_of_jump
 
 log = logging.getLogger(__name__)
 
 BALL_DECAY = 0.94
+OWN_KICK_MARGIN = 0.2  # m beyond the kickable area: the goalie's kick command still counts as his touch
 JUMP_SPEED = 0.5  # m/cycle: a change of the ball velocity this large (beyond its decay) is somebody's kick
 GOAL_LINE_X = 52.5
 PREDICT_CYCLES = 3  # how far ahead the ball is extrapolated for positioning
@@ -347,6 +348,7 @@ class Agent:
         self._follow_until = -1  # after a dribble kick: run after the ball until this cycle
         self._watch: tuple[float, float] | None = None  # this cycle's marked opponent (the neck looks too)
         self._kick_pred_age = 0
+        self._tackle_time = -10  # game time of our last tackle (announced next cycle if it moved the ball)
         self._own_kick_time = -10  # game time of our last kick or tackle (goalie's back-pass state)
         self._cycle = 0
         self.last_action = ""  # short tag of the last decision (logs and tests)
@@ -482,8 +484,9 @@ class Agent:
             self._moves_pending = 0
             body_cmd = self._play(v, ball)
             body_after = self._body_after(v, body_cmd)
+        jump = self._ball_jump(v)
         if self.goalie:
-            self._track_kicks(v, body_cmd)
+            self._track_kicks(v, body_cmd, jump)
         if body_cmd.startswith("(kick ") and v.ball is not None:
             self._kick_pred = wb.kick_effect(v.x, v.y, v.body, v.ball, v.ball_vel, body_cmd, self._p)
             self._kick_pred_age = 0
@@ -498,7 +501,7 @@ class Agent:
         view = self._view_cmd(v)
         if view is not None:
             out.append(view)
-        if not self.goalie and (body_cmd.startswith("(kick") or body_cmd.startswith("(tackle")):
+        if not self.goalie and self._announce(v, body_cmd, jump):
             # our goalie must not catch what we kicked (back-pass rule). Quoted: the server takes an unquoted
             # say message to the end of the datagram, and the neck, view and (done) after it were lost
             out.append(f'(say "{KICK_SAY}")')
@@ -585,26 +588,45 @@ class Agent:
             return self._turn_to(v, ball[0], ball[1])[0]
         return cmd
 
-    def _track_kicks(self, v: View, body_cmd: str) -> None:
+    def _ball_jump(self, v: View) -> tuple[float, float] | None:
+        """Where the ball was when its velocity jumped (somebody kicked it last cycle), else None."""
+        if v.ball is None:
+            return None
+        pvx, pvy = self._prev_ball_vel
+        prev = self._prev_ball_pos
+        self._prev_ball_vel, self._prev_ball_pos = v.ball_vel, v.ball
+        if prev is None or v.ball_seen_ago > 0:
+            return None
+        if math.hypot(v.ball_vel[0] - pvx * BALL_DECAY, v.ball_vel[1] - pvy * BALL_DECAY) < JUMP_SPEED:
+            return None
+        return prev
+
+    def _track_kicks(self, v: View, body_cmd: str, jump: tuple[float, float] | None) -> None:
         """Keep the back-pass state of the server (team.world.last_kick): teammates' announced kicks, jumps of
-        the ball velocity next to an opponent, and our own kicks (sent with the ball within reach)."""
+        the ball velocity next to an opponent, and our own kicks (sent with the ball kickable)."""
         if v.mate_kick_time > self._mate_kick_seen:
             self._mate_kick_seen = v.mate_kick_time
             self._kicks.kicked(OURS, v.mate_kick_time, exact=False)
-        if v.ball is not None:
-            pvx, pvy = self._prev_ball_vel
-            prev = self._prev_ball_pos
-            self._prev_ball_vel, self._prev_ball_pos = v.ball_vel, v.ball
-            jump = prev is not None and math.hypot(v.ball_vel[0] - pvx * BALL_DECAY,
-                                                    v.ball_vel[1] - pvy * BALL_DECAY) >= JUMP_SPEED
-            if jump and self._own_kick_time != v.time - 1:
-                who = kicker_of_jump(prev, math.hypot(*v.ball_vel), [(o.x, o.y) for o in v.opponents])
-                if who is not None:
-                    self._kicks.kicked(who, v.time - 1, exact=False)
-        kicking = body_cmd.startswith("(kick") or body_cmd.startswith("(tackle")
-        if kicking and v.ball is not None and math.hypot(v.ball[0] - v.x, v.ball[1] - v.y) <= KICK_REACH:
+        if jump is not None and self._own_kick_time != v.time - 1:
+            who = kicker_of_jump(jump, math.hypot(*v.ball_vel), [(o.x, o.y) for o in v.opponents])
+            if who is not None:
+                self._kicks.kicked(who, v.time - 1, exact=False)
+        reach = self._p.kickable_area + OWN_KICK_MARGIN
+        if body_cmd.startswith("(kick") and v.ball is not None and math.hypot(v.ball[0] - v.x,
+                                                                             v.ball[1] - v.y) <= reach:
             self._own_kick_time = v.time
             self._kicks.kicked(SELF, v.time, exact=False)
+
+    def _announce(self, v: View, body_cmd: str, jump: tuple[float, float] | None) -> bool:
+        """Whether a field player says KICK_SAY this cycle: at every kick, and the cycle after a tackle if it
+        moved the ball (or the ball was not seen): a failed tackle does not count for the back-pass rule, and
+        announcing those made the goalie refuse catches the server would have allowed."""
+        tackled = self._tackle_time == v.time - 1
+        if body_cmd.startswith("(tackle"):
+            self._tackle_time = v.time
+        if body_cmd.startswith("(kick"):
+            return True
+        return tackled and (jump is not None or v.ball is None or v.ball_seen_ago > 0)
 
     def _play(self, v: View, ball: tuple[float, float]) -> str:
         base, ours = sit.split(v.play_mode, v.side)

@@ -164,7 +164,7 @@ def test_world_model_keeps_the_latest_teammate_announcement() -> None:
     w.update_hear(Hear(118, "our", 30.0, 4, KICK_SAY, True))  # an older one does not move it back
     w.update_hear(Hear(130, "opp", 30.0, None, KICK_SAY, True))  # their "k" is not ours
     w.update_hear(Hear(131, "our", 30.0, 1, KICK_SAY, True))  # our own say echoed: not a teammate's
-    assert w.mate_kick_time == 120
+    assert w.mate_kick_time == 119  # said in cycle 119, delivered at the end of it stamped 120 (audio.cpp v8)
 
 
 def test_the_rule_agrees_with_the_referee_in_a_real_game() -> None:
@@ -194,3 +194,21 @@ def test_a_refused_catch_is_logged_with_its_cycle(caplog: pytest.LogCaptureFixtu
                            for r in caplog.records))  # fmt: skip
     cycles = refusals(log)
     assert cycles and all(101 <= t <= 110 for t in cycles)
+
+
+def field_player() -> Agent:
+    return Agent({"before_kick_off": Linear(0.0), "normal": Linear()}, unum=4, goalie=False,
+                 positioning_only=False)  # fmt: skip
+
+
+@pytest.mark.parametrize("moved", [True, False])
+def test_a_tackle_is_announced_next_cycle_only_if_it_moved_the_ball(moved: bool) -> None:
+    """A failed tackle does not count for the back-pass rule (referee.cpp: tackleTaken only on success)."""
+    a = field_player()
+    opp = (PlayerInfo(9, -29.5, 0.0),)  # their dribbler has the ball in front of us
+    here = dict(x=-31.2, y=0.0, body=0.0, opponents=opp)
+    first = a.decide_view(view(ball=(-30.0, 0.0), ball_vel=(0.3, 0.0), time=50, **here))
+    assert first[0].startswith("(tackle") and not any(c.startswith("(say") for c in first)
+    vel = (2.0, 0.5) if moved else (0.3 * 0.94, 0.0)
+    nxt = a.decide_view(view(ball=(-29.7, 0.0), ball_vel=vel, time=51, **here))
+    assert any(c.startswith("(say") for c in nxt) is moved

@@ -136,7 +136,7 @@ def test_live_say_is_heard_by_a_teammate_and_the_commands_after_it_still_run(rcs
         b.send("(move -12 0)")
         time.sleep(0.25)
         a.send(say, "(turn_neck 30)")
-        heard, neck = None, None
+        heard, neck, said = None, None, None
         deadline = time.monotonic() + 2.0
         while time.monotonic() < deadline and (heard is None or neck is None):
             for conn in (a, b):
@@ -146,10 +146,11 @@ def test_live_say_is_heard_by_a_teammate_and_the_commands_after_it_still_run(rcs
                 msg = parse(text)
                 if conn is b and isinstance(msg, m.Hear) and msg.sender == "our":
                     heard = msg
-                if conn is a and isinstance(msg, m.SenseBody) and msg.turn_neck_count >= 1:
-                    neck = msg.head_angle
+                if conn is a and isinstance(msg, m.SenseBody) and msg.turn_neck_count >= 1 and neck is None:
+                    neck, said = msg.head_angle, msg.time  # the first sense_body after the cycle of the say
                     assert msg.say_count == 1
     assert heard is not None and (heard.unum, heard.message) == (a.unum, KICK_SAY)
+    assert heard.time == said  # stamped with the cycle after the say (world model: kick time = hear time - 1)
     assert neck is not None and abs(neck - 30) <= 1.0  # head_angle is truncated
 
 

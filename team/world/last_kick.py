@@ -15,7 +15,6 @@ from dataclasses import dataclass, field
 KICK_SAY = "k"  # the say message of a teammate who has just kicked or tackled the ball
 OURS, THEIRS, SELF = "ours", "theirs", "self"
 
-KICK_REACH = 2.3  # m: our own kick or tackle command touches the ball at most this far (tackle_dist 2.0)
 OPP_REACH = 1.4  # m: an opponent this near the ball kicked it (kickable area about 1.1 m plus sight noise)
 SETTLE = 3  # cycles after our kick in which an inferred opponent's kick is taken for the ball model settling
 MIN_KICK_SPEED = 0.5  # m/cycle: slower after the jump is a collision or a stop, which the rule ignores

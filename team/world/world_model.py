@@ -93,7 +93,7 @@ class WorldModel:
         self.unum = unum
         self.cycle = 0  # sense_body counter: advances also while the server clock stands
         self.heard: list[m.Hear] = []
-        self.mate_kick_time = -1  # game time of the latest teammate's kick announcement (back-pass rule)
+        self.mate_kick_time = -1  # cycle of the latest kick a teammate announced (back-pass rule)
         self._set_side(side)
 
     # ---- configuration ------------------------------------------------------------------
@@ -277,7 +277,8 @@ class WorldModel:
                 self.ball.stop()
         else:
             if h.sender == "our" and h.message == KICK_SAY and h.unum != self.unum:
-                self.mate_kick_time = max(self.mate_kick_time, h.time)
+                # the server delivers players' says at the end of the cycle, stamped with the next one
+                self.mate_kick_time = max(self.mate_kick_time, h.time - 1)
             self.heard.append(h)
 
     def update_fullstate(self, fs: m.FullState) -> None:
