@@ -123,7 +123,7 @@ class View(NamedTuple):
     ptype: int = 0  # own player type id
     mate_types: Mapping[int, int] | None = None  # teammates' type ids by unum (change_player_type)
     time: int = 0  # game time (cycle) of this view
-    mate_kick_time: int = -1  # game time of the latest teammate's kick announcement (team.world.last_kick)
+    mate_kick_time: int = -1  # cycle of the latest kick a teammate announced (team.world.last_kick)
 
 
 UNKNOWN_NEAR = 4.0  # m: unnamed players this near count as opponents (see _opponents_of)
@@ -349,7 +349,7 @@ class Agent:
         self._watch: tuple[float, float] | None = None  # this cycle's marked opponent (the neck looks too)
         self._kick_pred_age = 0
         self._tackle_time = -10  # game time of our last tackle (announced next cycle if it moved the ball)
-        self._own_kick_time = -10  # game time of our last kick or tackle (goalie's back-pass state)
+        self._own_kick_time = -10  # game time of the goalie's last kick (his back-pass state)
         self._cycle = 0
         self.last_action = ""  # short tag of the last decision (logs and tests)
         self.last_target = (0.0, 0.0)  # where the last positioning decision went
