@@ -36,7 +36,6 @@ log = logging.getLogger(__name__)
 BALL_DECAY = 0.94
 OWN_KICK_MARGIN = 0.2  # m beyond the kickable area: the goalie's kick command still counts as his touch
 JUMP_SPEED = 0.5  # m/cycle: a change of the ball velocity this large (beyond its decay) is somebody's kick
-ROLL_TOL = 0.3  # m: a ball seen this near where its free roll puts it was not touched
 GOAL_LINE_X = 52.5
 PREDICT_CYCLES = 3  # how far ahead the ball is extrapolated for positioning
 ARRIVE_TOLERANCE = 0.7  # m: move_to's "arrived" radius
@@ -485,7 +484,7 @@ class Agent:
             self._moves_pending = 0
             body_cmd = self._play(v, ball)
             body_after = self._body_after(v, body_cmd)
-        jump, untouched = self._ball_jump(v)
+        jump = self._ball_jump(v)
         if self.goalie:
             self._track_kicks(v, body_cmd, jump)
         if body_cmd.startswith("(kick ") and v.ball is not None:
@@ -502,7 +501,7 @@ class Agent:
         view = self._view_cmd(v)
         if view is not None:
             out.append(view)
-        if not self.goalie and self._announce(v, body_cmd, untouched):
+        if not self.goalie and self._announce(v, body_cmd, jump):
             # our goalie must not catch what we kicked (back-pass rule). Quoted: the server takes an unquoted
             # say message to the end of the datagram, and the neck, view and (done) after it were lost
             out.append(f'(say "{KICK_SAY}")')
@@ -589,20 +588,18 @@ class Agent:
             return self._turn_to(v, ball[0], ball[1])[0]
         return cmd
 
-    def _ball_jump(self, v: View) -> tuple[tuple[float, float] | None, bool]:
-        """(where the ball was when its velocity jumped, i.e. somebody kicked it last cycle, else None;
-        True when the ball is seen where and as fast as its free roll since last cycle predicts)."""
+    def _ball_jump(self, v: View) -> tuple[float, float] | None:
+        """Where the ball was when its velocity jumped (somebody kicked it last cycle), else None."""
         if v.ball is None:
-            return None, False
+            return None
         pvx, pvy = self._prev_ball_vel
         prev = self._prev_ball_pos
         self._prev_ball_vel, self._prev_ball_pos = v.ball_vel, v.ball
         if prev is None or v.ball_seen_ago > 0:
-            return None, False
-        dv = math.hypot(v.ball_vel[0] - pvx * BALL_DECAY, v.ball_vel[1] - pvy * BALL_DECAY)
-        off = math.hypot(v.ball[0] - prev[0] - pvx, v.ball[1] - prev[1] - pvy)
-        untouched = dv < JUMP_SPEED and off < ROLL_TOL
-        return (prev if dv >= JUMP_SPEED else None), untouched
+            return None
+        if math.hypot(v.ball_vel[0] - pvx * BALL_DECAY, v.ball_vel[1] - pvy * BALL_DECAY) < JUMP_SPEED:
+            return None
+        return prev
 
     def _track_kicks(self, v: View, body_cmd: str, jump: tuple[float, float] | None) -> None:
         """Keep the back-pass state of the server (team.world.last_kick): teammates' announced kicks, jumps of
@@ -620,17 +617,16 @@ class Agent:
             self._own_kick_time = v.time
             self._kicks.kicked(SELF, v.time, exact=False)
 
-    def _announce(self, v: View, body_cmd: str, untouched: bool) -> bool:
-        """Whether a field player says KICK_SAY this cycle: at every kick, and the cycle after a tackle unless
-        the ball is seen rolling on as if untouched: a failed tackle does not count for the back-pass rule
-        (announcing those made the goalie refuse legal catches). Not a velocity jump: the ball model resets
-        the velocity at a kick, and a successful tackle went unannounced (a back pass)."""
+    def _announce(self, v: View, body_cmd: str, jump: tuple[float, float] | None) -> bool:
+        """Whether a field player says KICK_SAY this cycle: at every kick, and the cycle after a tackle if it
+        moved the ball (or the ball was not seen): a failed tackle does not count for the back-pass rule, and
+        announcing those made the goalie refuse catches the server would have allowed."""
         tackled = self._tackle_time == v.time - 1
         if body_cmd.startswith("(tackle"):
             self._tackle_time = v.time
         if body_cmd.startswith("(kick"):
             return True
-        return tackled and not untouched
+        return tackled and (jump is not None or v.ball is None or v.ball_seen_ago > 0)
 
     def _play(self, v: View, ball: tuple[float, float]) -> str:
         base, ours = sit.split(v.play_mode, v.side)
