@@ -11,11 +11,11 @@ logged at INFO for the refusals) or one half's directory.
 from __future__ import annotations
 
 import argparse
-import re
 import sys
 from pathlib import Path
 
-from team.replay.backpass import catch_calls, needless_refusals, refusals
+from team.replay.backpass import catch_calls, needless_refusals, refusals, team_sides
+from team.replay.outcomes import one_file, player_logs
 from team.replay.rcg import LogError
 
 TEAM = "DelaunayFC"
@@ -27,38 +27,27 @@ def halves(paths: list[str]) -> list[Path]:
     for p in map(Path, paths):
         if not p.is_dir():
             raise ValueError(f"{p}: not a directory")
-        found = sorted(d for d in [p, *p.glob("half*")] if d.is_dir() and _rcg_of(d) is not None)
+        found = sorted(d for d in [p, *p.glob("half*")] if d.is_dir() and _has_rcg(d))
         if not found:
             raise ValueError(f"{p}: no .rcg in it or in its half*/ directories")
         out.extend(found)
     return out
 
 
-def _rcg_of(d: Path) -> Path | None:
-    found = sorted(p for p in [*d.glob("*.rcg"), *d.glob("*.rcg.gz")] if not p.name.startswith("incomplete."))
-    return found[0] if found else None
-
-
-def our_side(rcg: Path, team: str) -> str:
-    """'l' or 'r' from the server's log name ``STAMP-LEFT_SCORE-vs-RIGHT_SCORE.rcg[.gz]``."""
-    m = re.search(r"-(.+?)_\d+-vs-(.+?)_\d+\.rcg(\.gz)?$", rcg.name)
-    if m is None or team not in (m.group(1), m.group(2)):
-        raise ValueError(f"{rcg}: cannot tell which side {team} played from the file name")
-    return "l" if m.group(1) == team else "r"
+def _has_rcg(d: Path) -> bool:
+    return any(not f.name.startswith("incomplete.") for f in [*d.glob("*.rcg"), *d.glob("*.rcg.gz")])
 
 
 def report(d: Path, team: str = TEAM) -> tuple[int, int, int, int, int]:
     """(our catches judged, our back passes, model disagreements, refusals, needless refusals)."""
-    rcg = _rcg_of(d)
-    assert rcg is not None
-    rcl = rcg.with_name(rcg.name.replace(".rcg", ".rcl"))
-    if not rcl.exists():
-        raise ValueError(f"{rcg}: no {rcl.name} beside it")
-    side = our_side(rcg, team)
+    rcg = one_file(d, ("*.rcg", "*.rcg.gz"), ".rcg")
+    rcl = one_file(d, ("*.rcl", "*.rcl.gz"), ".rcl")
+    side = team_sides(rcg).get(team)
+    if side is None:
+        raise ValueError(f"{rcg}: {team} did not play in this game")
     calls = [c for c in catch_calls(rcg, rcl) if c.side == side]
     wrong = sum(c.legal != c.predicted_legal for c in calls)
-    goalie_logs = [p for p in d.glob(f"{team}-*.log") if refusals(p)]
-    refused = [t for p in goalie_logs for t in refusals(p)]
+    refused = [t for p in player_logs(d, team).values() for t in refusals(p)]
     needless = needless_refusals(rcg, refused, side) if refused else []
     return len(calls), sum(not c.legal for c in calls), wrong, len(refused), len(needless)
 

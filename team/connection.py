@@ -19,8 +19,8 @@ log = logging.getLogger(__name__)
 
 BUFFER = 65536
 TEAM_NAME = re.compile(r"[A-Za-z0-9_+\-]+")
-SAY_CHARS = "letters, digits, spaces and -().+*/?<>_"
-SAY = re.compile(r'\(say "[-0-9a-zA-Z ().+*/?<>_]*"\)')  # the characters rcssserver's player parser takes
+SAY_CHARS = "-0-9a-zA-Z ().+*/?<>_"  # what rcssserver's player parser takes in a say message
+SAY = re.compile(r'\(say "[' + SAY_CHARS + r']*"\)')
 PARAM_GATHER_SECONDS = 1.0
 """How long connect() waits at most for server_param/player_param/player_type after the init reply."""
 
@@ -210,7 +210,7 @@ class Connection:
             raise ServerError("not connected: call connect() first")
         for c in commands:
             if c.startswith("(say ") and not SAY.fullmatch(c):
-                raise ValueError(f"{c!r}: say takes a quoted message of {SAY_CHARS} (unquoted, the server "
+                raise ValueError(f"{c!r}: say takes a quoted message of [{SAY_CHARS}] (unquoted, the server "
                                  "reads it to the end of the datagram and drops every command after it)")
         self._send_to(self.server_addr, "".join(commands))
 

@@ -1,4 +1,4 @@
-"""scripts/backpass_report.py on the reference helios-vs-helios half, named as the server names its logs."""
+"""scripts/backpass_report.py on the reference helios-vs-helios half (teams HELIOS_A and HELIOS_B)."""
 
 from __future__ import annotations
 
@@ -21,10 +21,10 @@ def test_the_report_counts_the_referees_catches_and_agrees(shared_dir: Path, tmp
         text = fh.read()
     left_catches = len(re.findall(r"\(referee (?:goalie_catch_ball|back_pass)_l\)", text))
     br = load_script("backpass_report")
-    judged, back, wrong, refused, needless = br.report(half, "HELIOS_base")
+    judged, back, wrong, refused, needless = br.report(half, "HELIOS_A")
     assert judged == left_catches >= 1 and wrong == 0 and back == 0
     assert refused == needless == 0  # no player logs here
-    assert br.main([str(tmp_path), "--team", "HELIOS_base"]) == 0
+    assert br.main([str(tmp_path), "--team", "HELIOS_A"]) == 0
 
 
 def test_errors_are_one_line(tmp_path: Path, capsys) -> None:  # type: ignore[no-untyped-def]

@@ -41,6 +41,14 @@ def _calls(rcl: str | Path) -> dict[int, tuple[str, bool]]:
     return out
 
 
+def team_sides(rcg: str | Path) -> dict[str, str]:
+    """Team name -> 'l'/'r' from the log's first show that names a team (a name on both sides maps to 'l')."""
+    for f in R.read_rcg(rcg, strict=False).frames():
+        if f.team_l is not None or f.team_r is not None:
+            return {n: s for n, s in ((f.team_r, "r"), (f.team_l, "l")) if n is not None}
+    return {}
+
+
 def catch_legality(rcg: str | Path) -> Iterator[tuple[int, dict[str, bool]]]:
     """(cycle, {side: would a catch now be legal}) for each cycle, from the true kicks before it."""
     state = {"l": LastKick(), "r": LastKick()}

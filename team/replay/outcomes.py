@@ -352,7 +352,9 @@ def format_table(cals: Sequence[KindCalibration], scale: float) -> str:
 # ------------------------------------------------------------------------------------------- I/O shell
 
 
-def _one_file(directory: Path, patterns: tuple[str, ...], what: str) -> Path:
+def one_file(directory: Path, patterns: tuple[str, ...], what: str) -> Path:
+    """The one file of `directory` matching `patterns` (a running match's incomplete.* left out), else
+    ValueError naming the directory."""
     found = sorted({p for pat in patterns for p in directory.glob(pat)} - set(directory.glob("incomplete.*")))
     if not found:
         raise ValueError(f"{directory}: no {what} file")
@@ -411,8 +413,8 @@ def match_directory(directory: str | Path, team: str = "DelaunayFC") -> MatchRes
     d = Path(directory)
     if not d.is_dir():
         raise ValueError(f"{d}: no such directory")
-    rcg = _one_file(d, ("*.rcg", "*.rcg.gz"), ".rcg")
-    rcl = _one_file(d, ("*.rcl", "*.rcl.gz"), ".rcl")
+    rcg = one_file(d, ("*.rcg", "*.rcg.gz"), ".rcg")
+    rcl = one_file(d, ("*.rcl", "*.rcl.gz"), ".rcl")
     logs = player_logs(d, team)
     if not logs:
         raise ValueError(f"{d}: no player logs {team}-UNUM.log")
