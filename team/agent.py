@@ -78,7 +78,7 @@ INTENT_OPP_RADIUS = 2.0  # m: an opponent this near the ball ends a dribbler's r
 LOW_STAMINA_MARGIN = 50.0  # stamina this near the recovery threshold counts as exhausted
 LOW_POWER = 25.0  # dash power of exhausted players (the policy would allow 0): slow, but no standstill
 LOW_POWER_URGENT = 45.0
-PACE_FREE = 40.0  # capacity per remaining cycle above which nothing is paced (130600 / 3000 = 43.5)
+PACE_FREE = 40.0  # energy per remaining cycle above which nothing is paced ((130600 + 5600) / 3000 = 45.4)
 PACE_MIN = 30.0  # paced power never below this
 PACE_URGENT_FREE = 25.0  # urgent moves are paced only below this budget per remaining cycle
 SMALL_TURN = 20.0  # deg: a chase turn smaller than this becomes a dash in that direction
@@ -768,7 +768,7 @@ class Agent:
         sustain = self._p.stamina_inc_max
         floor = self._p.stamina_threshold
         if not urgent:
-            budget = (v.capacity + max(0.0, v.stamina - floor)) / max(v.half_left, 1)
+            budget = self._energy_budget(v)
             calm = 100.0 if v.stamina > STAMINA_FREE else sustain
             return min(calm, max(CALM_MIN, CALM_SHARE * budget))
         if v.stamina >= RESERVE:
@@ -776,11 +776,18 @@ class Agent:
         share = max(0.0, v.stamina - floor) / (RESERVE - floor)
         return sustain + (100.0 - sustain) * share
 
+    def _energy_budget(self, v: View) -> float:
+        """Dash power we may spend per remaining cycle of the half on average: the v19 capacity (every unit
+        recovered costs one) plus the stamina above the recovery threshold."""
+        return (v.capacity + max(0.0, v.stamina - self._p.stamina_threshold)) / max(v.half_left, 1)
+
     def _pace_cap(self, v: View, urgent: bool) -> float:
-        """Dash power cap that makes the remaining stamina capacity last the half: the capacity per remaining
-        cycle is about what we may spend per cycle on average. Urgent moves stay unpaced down to a budget of
-        PACE_URGENT_FREE (then twice the budget): calm moves already spend only part of it (_power_for)."""
-        budget = v.capacity / max(v.half_left, 1)
+        """Dash power cap that makes the remaining energy last the half: the capacity plus the stamina above
+        the recovery threshold, per remaining cycle, is about what we may spend per cycle on average (the
+        same budget as _power_for's). Urgent moves stay unpaced down to a budget of PACE_URGENT_FREE (then
+        twice the budget). Counting the capacity alone, centre backs with a full 8000 stamina crawled back at
+        power 30-34 in the last 500 cycles while helios scored half its goals there."""
+        budget = self._energy_budget(v)
         if budget >= (PACE_URGENT_FREE if urgent else PACE_FREE):
             return 100.0
         return clamp(budget * (2.0 if urgent else 1.0), PACE_MIN, 100.0)
