@@ -21,3 +21,8 @@ formations:             # one formation file per game situation; empty = the mor
   goal_kick_our: goal-kick-our.yaml
   goal_kick_their: goal-kick-their.yaml
   goalie_catch_our: goalie-catch-our.yaml # the free kick after our goalie caught the ball
+substitutions:            # the online coach's substitutions of tired players (up to the server's subs_max; each
+                          # gets his stamina and capacity back, rcssserver Player::substitute)
+  before_end: 1000        # at the first stoppage within this many cycles of the end of normal time (0 = never)
+  unums: [2, 3, 6]        # in this order: the centre backs and the holding midfielder, the players that
+                          # tire first and that helios ran past late in the half

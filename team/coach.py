@@ -21,14 +21,22 @@ import selectors
 import socket
 import sys
 import time
+from collections import Counter
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
 from formations.model import Role
 from team import messages as m
-from team.hetero import assign_types, plan_changes, role_criterion, speed_score, stamina_score
-from team.params import ParamError, ParamSet, from_messages
+from team.hetero import (
+    assign_types,
+    plan_changes,
+    role_criterion,
+    speed_score,
+    stamina_score,
+    substitute_types,
+)
+from team.params import ParamError, ParamSet, PlayerType, ServerParams, from_messages
 from team.parse import ProtocolError, parse
 from team.process import setup_logging, stop_on_signals
 
@@ -72,6 +80,7 @@ class CoachState:
     time: int | None = None  # last game time seen (check_ball reply or hear)
     kicked_off: bool = False  # a kick-off (or later play mode) was heard
     over: bool = False  # time_over heard
+    mode: str | None = None  # the last referee message heard (a play mode or an event such as goal_l_1)
     awaiting: list[str] = field(default_factory=list)  # commands sent, FIFO, whose reply is due
     replies: list[Reply] = field(default_factory=list)
     errors: list[str] = field(default_factory=list)  # (error ...)/(warning ...) not matched to a command
@@ -96,7 +105,8 @@ class CoachState:
             self.time = int(hit.group(1))
             if self.time > 0:
                 self.kicked_off = True
-            self._answer(True, text)
+            if self.awaiting and self.awaiting[0] == "(check_ball)":  # a late keepalive's answer is no reply
+                self._answer(True, text)
             return
         try:
             msg = parse(text)
@@ -116,10 +126,37 @@ class CoachState:
         elif isinstance(msg, m.Hear) and msg.sender == "referee" and msg.message:
             self.time = msg.time
             mode = msg.message
+            self.mode = mode
             if mode == "time_over":
                 self.over = True
             if mode.startswith("kick_off") or msg.time > 0:
                 self.kicked_off = True
+
+
+_NO_SUB_PREFIXES = ("play_on", "penalty", "time_", "half_time", "before_kick_off")
+
+
+def sub_window(server: ServerParams, before_end: int) -> tuple[int, int] | None:
+    """The game times [start, end) in which tired players are substituted: the last ``before_end`` cycles of
+    normal time (extra halves and penalties excluded: the server refuses substitutions there). None when the
+    halves are unlimited or ``before_end`` is 0."""
+    half = server.half_time_cycles
+    end = half * server.nr_normal_halfs
+    if before_end <= 0 or half <= 0 or end <= 0:
+        return None
+    return (max(1, end - before_end), end)
+
+
+def tired_plan(time_now: int | None, mode: str | None, window: tuple[int, int] | None, unums: Sequence[int],
+               done: set[int], subs_left: int) -> list[int]:
+    """The players whose tired-player substitution is due now: the next configured ones not yet substituted,
+    up to ``subs_left``, when the game is stopped (the server refuses substitutions in play_on) inside the
+    window."""
+    if window is None or time_now is None or mode is None or subs_left <= 0:
+        return []
+    if not window[0] <= time_now < window[1] or mode.startswith(_NO_SUB_PREFIXES):
+        return []
+    return [u for u in unums if u not in done][:subs_left]
 
 
 def assignment_table(target: Mapping[int, int], params: ParamSet, roles: Sequence[Role]) -> list[str]:
@@ -286,6 +323,15 @@ class CoachLink:
             self.state.handle(text)
         return got
 
+    def pump_batch(self, timeout: float) -> bool:
+        """Wait up to ``timeout`` s for a datagram, handle it and all that is queued; True if one came."""
+        text = self.recv(timeout)
+        if text is None:
+            return False
+        self.state.handle(text)
+        self.pump(0.0)
+        return True
+
     def wait_replies(self, timeout: float = REPLY_SECONDS) -> None:
         """Handle datagrams until every command sent has its reply (CoachError after ``timeout``)."""
         deadline = time.monotonic() + timeout
@@ -419,7 +465,16 @@ def run_coach(args: argparse.Namespace, on_stdin: Callable[[], str] | None = Non
             extra = f" (not assigned: {' '.join(str(u) for u in missing)})" if missing else ""
             print(f"assigned {summary}{extra}", flush=True)
             log.info("assigned %s%s", summary, extra)
-        idle(link)
+        window = sub_window(link.params.server, cfg.sub_before_end)
+        subs = None
+        if window is not None and cfg.sub_unums:
+            subs = TiredSubs(cfg.sub_unums, window, player.subs_max, link.params.types,
+                             {r.unum: r for r in roles}, pt_max=player.pt_max,
+                             allow_mult_default_type=player.allow_mult_default_type)
+        if subs is not None:
+            log.info("tired players %s are substituted at the first stoppage in cycles %d..%d",
+                     list(cfg.sub_unums), window[0], window[1] - 1)  # fmt: skip
+        idle(link, subs=subs)
         log.info("time_over: leaving")
         return 0
     except ServerGone as exc:
@@ -430,18 +485,83 @@ def run_coach(args: argparse.Namespace, on_stdin: Callable[[], str] | None = Non
         link.close()
 
 
-def idle(link: CoachLink, keepalive: float = KEEPALIVE_SECONDS) -> None:
-    """Stay connected, answering nothing, until time_over; ServerGone once the server stops answering."""
+def idle(link: CoachLink, keepalive: float = KEEPALIVE_SECONDS, subs: TiredSubs | None = None) -> None:
+    """Stay connected until time_over (substituting tired players when ``subs`` says so, as soon as the
+    stoppage is heard: a set play can be over within a few synch-mode cycles); ServerGone once the server
+    stops answering."""
     unanswered = 0
     while not link.state.over:
-        if link.pump(keepalive):
+        if link.pump_batch(keepalive):
             unanswered = 0
             link.state.awaiting.clear()
+            if subs is not None and subs.due(link):
+                subs.make(link)
             continue
         if unanswered >= 2:
             raise ServerGone(f"rcssserver silent for {keepalive * 2:g} s")
         unanswered += 1
         link.send("(check_ball)")
+
+
+@dataclass
+class TiredSubs:
+    """The in-game substitutions of tired players (team.yaml ``substitutions``): who, when, what is done.
+
+    A substitute gets a type not used yet (rcssserver: each type at most pt_max times a match, the kick-off's
+    types included), chosen for his role by team.hetero.substitute_types."""
+
+    unums: tuple[int, ...]
+    window: tuple[int, int] | None
+    subs_max: int
+    player_types: Mapping[int, PlayerType]
+    roles: Mapping[int, Role]
+    pt_max: int = 1
+    allow_mult_default_type: bool = False
+    done: set[int] = field(default_factory=set)
+    used: Counter[int] | None = None  # type -> uses: the types on the field at the first look, then the subs'
+    refused: int = 0  # refusals other than "in play_on" (no_subs_left, a type rule): give up after a few
+
+    def plan(self, state: CoachState) -> list[tuple[int, int]]:
+        """The changes (unum, type) due in the coach's current state."""
+        if self.refused >= 3:
+            return []
+        left = self.subs_max - len(self.done)
+        due = tired_plan(state.time, state.mode, self.window, self.unums, self.done, left)
+        if not due:
+            return []
+        if self.used is None:
+            self.used = Counter(state.types.values())
+        roles = [self.roles[u] for u in due if u in self.roles]
+        types = substitute_types(self.player_types, roles, self.used, pt_max=self.pt_max,
+                                 allow_mult_default_type=self.allow_mult_default_type)
+        return [(u, types[u]) for u in due if u in types]
+
+    def due(self, link: CoachLink) -> bool:
+        """Whether a substitution is due now."""
+        return bool(self.plan(link.state))
+
+    def make(self, link: CoachLink) -> None:
+        """Send the due changes and read the replies: a refusal in play_on leaves the player for the next
+        stoppage."""
+        first = len(link.state.replies)
+        plan = self.plan(link.state)
+        for u, t in plan:
+            link.send(f"(change_player_type {u} {t})")
+        try:
+            link.wait_replies()
+        except CoachError as exc:  # the server is busy or going: try again at the next stoppage
+            log.warning("time %s: %s", link.state.time, exc)
+            link.state.awaiting.clear()
+            return
+        for (u, t), r in zip(plan, link.state.replies[first:], strict=False):
+            if r.ok:
+                self.done.add(u)
+                if self.used is not None:
+                    self.used[t] += 1
+                log.info("time %s: tired player %d substituted (type %d)", link.state.time, u, t)
+            elif "playon" not in r.text:
+                self.refused += 1
+                log.warning("time %s: substitution of %d refused: %s", link.state.time, u, r.text)
 
 
 # ------------------------------------------------------------------------------------------------ CLI

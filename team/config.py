@@ -31,7 +31,9 @@ _TOP_KEYS = {
     "server_timeout": (int, float),
     "formation_dir": str,
     "formations": dict,
+    "substitutions": dict,
 }
+_SUB_KEYS = {"before_end": int, "unums": list}
 
 
 class ConfigError(ValueError):
@@ -50,6 +52,10 @@ class TeamConfig:
     server_timeout: float = 5.0  # seconds without a server message before a player gives up
     formation_dir: Path = Path("formations")
     formations: dict[str, Path | None] = field(default_factory=dict)
+    # the coach's substitutions of tired players (v19 restores their stamina and capacity): at the first
+    # stoppage within sub_before_end cycles of the end of normal time, these unums in order (0 = none)
+    sub_before_end: int = 1000
+    sub_unums: tuple[int, ...] = (2, 3, 6)
     source: Path | None = None
 
     def formation_path(self, situation: str) -> Path:
@@ -129,6 +135,7 @@ def parse_config(data: Any, source: Path | None = None, formation_dir: Path | No
             raise ConfigError(f"{where}: field 'formations.{key}' is required (a formation file name)")
     for key in SITUATIONS:
         formations.setdefault(key, None)
+    before_end, unums = _substitutions(where, data.get("substitutions") or {}, defaults)
     return TeamConfig(
         team=team,
         host=data.get("host", defaults.host),
@@ -138,8 +145,29 @@ def parse_config(data: Any, source: Path | None = None, formation_dir: Path | No
         server_timeout=timeout,
         formation_dir=fdir,
         formations=formations,
+        sub_before_end=before_end,
+        sub_unums=unums,
         source=source,
     )
+
+
+def _substitutions(where: str, raw: dict[str, Any], defaults: TeamConfig) -> tuple[int, tuple[int, ...]]:
+    """The validated ``substitutions`` section: (before_end cycles, field players' unums in order)."""
+    for key, value in raw.items():
+        if key not in _SUB_KEYS:
+            raise ConfigError(f"{where}: unknown field 'substitutions.{key}' (known: {', '.join(_SUB_KEYS)})")
+        _check_type(where, f"substitutions.{key}", value, _SUB_KEYS[key])
+    before_end = raw.get("before_end", defaults.sub_before_end)
+    if before_end < 0:
+        raise ConfigError(f"{where}: field 'substitutions.before_end': {before_end!r} must be >= 0 cycles")
+    unums = raw.get("unums", list(defaults.sub_unums))
+    for u in unums:
+        if isinstance(u, bool) or not isinstance(u, int) or not 2 <= u <= 11:
+            raise ConfigError(f"{where}: field 'substitutions.unums': {u!r} is not a field player's number "
+                              "2..11")
+    if len(set(unums)) != len(unums):
+        raise ConfigError(f"{where}: field 'substitutions.unums': {unums!r} names a player twice")
+    return before_end, tuple(unums)
 
 
 def read_yaml(path: Path, what: str, error: type[Exception] = ValueError) -> Any:

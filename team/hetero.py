@@ -323,3 +323,26 @@ def plan_changes(
             raise ValueError(f"no order of substitutions reaches the target for players {pending}")
         move(pending[0], temp[0])
     return plan
+
+
+def substitute_types(
+    player_types: Mapping[int, PlayerType],
+    roles: Sequence[Role],
+    used: Mapping[int, int],
+    *,
+    pt_max: int = 1,
+    allow_mult_default_type: bool = False,
+) -> dict[int, int]:
+    """Types for in-game substitutes of the field players ``roles``: the best assignment (assign_types) among
+    the types used fewer than ``pt_max`` times so far (``used``: type -> count, the kick-off's types on the
+    field plus every later substitution's; rcssserver refuses the rest with ``no_left_of_that_type``), each
+    at most once. Players left without a type are missing."""
+    free = {
+        t: pt
+        for t, pt in player_types.items()
+        if used.get(t, 0) < pt_max or (t == 0 and allow_mult_default_type)
+    }
+    field_roles = [r for r in roles if r.type != "G"]
+    if not free or not field_roles:
+        return {}
+    return assign_types(free, field_roles, pt_max=1, allow_mult_default_type=allow_mult_default_type)

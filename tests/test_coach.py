@@ -20,9 +20,9 @@ from pathlib import Path
 import pytest
 
 import formations
-from team.coach import CoachState
+from team.coach import CoachState, sub_window, tired_plan
 from team.hetero import assign_types
-from team.params import from_messages
+from team.params import ServerParams, from_messages
 from team.parse import parse
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -103,6 +103,8 @@ class FakeCoachPort:
         self.params, self.team, self.players, self.time = params, team, players, time_now
         self.no_team_for = no_team_for
         self.types: dict[int, int] = dict(types or {})
+        self.mode = "before_kick_off"  # the play mode the fake's substitution rule sees (say() sets it)
+        self.used: set[int] | None = None  # types used since the kick-off: those on the field then, and later
         self.received: list[str] = []
         self.addr: tuple[str, int] | None = None
         self.stop = threading.Event()
@@ -149,14 +151,25 @@ class FakeCoachPort:
             u, t = int(hit.group(1)), int(hit.group(2))
             if not 1 <= u <= self.players:
                 self._send("(warning no_such_player)")
+            elif self.mode == "play_on":
+                self._send("(warning cannot_sub_while_playon)")
+            elif self.used is not None and t in self.used:  # each type once a match (pt_max 1)
+                self._send("(warning no_left_of_that_type)")
             elif any(v == t for w, v in self.types.items() if w != u):  # pt_max = 1, no multiple default
                 self._send("(warning max_of_that_type_on_field)")
             else:
                 self.types[u] = t
+                if self.used is not None:
+                    self.used.add(t)
                 self._send(f"(change_player_type {u} {t})")
                 self._send(f"(ok change_player_type {u} {t})")
 
     def say(self, text: str) -> None:
+        hit = re.fullmatch(r"\(hear \d+ referee (\S+)\)", text)
+        if hit:
+            self.mode = hit.group(1)
+            if self.used is None and self.mode.startswith("kick_off"):
+                self.used = set(self.types.values())
         self._send(text)
 
     def wait_for(self, text: str, timeout: float = 2.0) -> list[str]:
@@ -296,3 +309,105 @@ def test_cli_errors_are_one_line(tmp_path: Path) -> None:
     assert r.returncode == 2 and r.stderr.count("\n") == 1 and "bad.yaml" in r.stderr, r.stderr
     r = run("--log-level", "LOUD", "--port", str(port))
     assert r.returncode == 2 and r.stderr.count("\n") == 1 and "LOUD" in r.stderr, r.stderr
+
+
+# ---------------------------------------------------------------------------------------------- tired players
+
+
+def test_sub_window_is_the_end_of_normal_time() -> None:
+    """half_time is in seconds (10 cycles each at simulator_step 100): 2 halves of 3000 end at 6000."""
+    assert sub_window(ServerParams(half_time=300, nr_normal_halfs=2), 1000) == (5000, 6000)
+    assert sub_window(ServerParams(half_time=300, nr_normal_halfs=1), 1000) == (2000, 3000)
+    assert sub_window(ServerParams(half_time=20, nr_normal_halfs=1), 1000) == (1, 200)  # never at time 0
+    assert sub_window(ServerParams(half_time=300, nr_normal_halfs=1), 0) is None
+    assert sub_window(ServerParams(half_time=-1, nr_normal_halfs=1), 1000) is None  # unlimited halves
+
+
+def test_tired_plan_only_at_a_stoppage_inside_the_window() -> None:
+    win = (2000, 3000)
+    assert tired_plan(2100, "free_kick_l", win, (2, 3, 6), set(), 3) == [2, 3, 6]
+    for t, mode in ((2100, "play_on"), (1999, "free_kick_l"), (3000, "free_kick_l"),
+                    (2100, "penalty_setup_l"), (2100, "time_over"), (2100, "half_time"), (2100, None),
+                    (None, "kick_in_r")):  # fmt: skip
+        assert tired_plan(t, mode, win, (2, 3, 6), set(), 3) == [], (t, mode)
+    assert tired_plan(2100, "goal_r_3", win, (2, 3, 6), {2}, 1) == [3]  # one sub left
+    assert tired_plan(2100, "goal_r_3", win, (2, 3, 6), {2, 3, 6}, 3) == []
+
+
+def test_substitute_types_are_unused_and_fit_the_role(shared_dir: Path) -> None:
+    """The reference game's 18 types, the kick-off's 11 used: the substitutes get three of the other seven,
+    each once, and the midfielder one at or above the midfield speed floor (0.85 m/cycle) when one is left."""
+    from team.hetero import substitute_types
+
+    params = reference_param_lines(shared_dir)
+    ps = from_messages([parse(line) for line in params])
+    kick_off = expected_assignment(params)
+    used = {t: 1 for t in kick_off.values()}
+    roles = {r.unum: r for r in formations.load(str(NORMAL)).roles}
+    got = substitute_types(ps.types, [roles[6], roles[2], roles[3]], used)
+    free = set(ps.types) - set(kick_off.values())
+    assert len(free) == 7 and set(got) == {2, 3, 6}
+    assert set(got.values()) <= free and len(set(got.values())) == 3
+    speed = {}  # real top speed by the doc §5.6 formula, from the log's lines (not through PlayerType)
+    for line in params:
+        if line.startswith("(player_type "):
+            f = {k: float(v) for k, v in re.findall(r"\((\w+) ([-\d.e]+)\)", line)}
+            top = 100.0 * f["dash_power_rate"] * f["effort_max"] / (1.0 - f["player_decay"])
+            speed[int(f["id"])] = min(f["player_speed_max"], top)
+    if any(speed[t] >= 0.85 for t in free):  # the midfield speed floor holds for substitutes too
+        assert speed[got[6]] >= 0.85, {t: speed[t] for t in free}
+    assert substitute_types(ps.types, [roles[2]], {t: 1 for t in ps.types}) == {}  # nothing left
+
+
+def test_coach_substitutes_tired_players_at_the_first_stoppage_late_in_the_game(shared_dir: Path) -> None:
+    """The fake refuses substitutions in play_on like rcssserver (cannot_sub_while_playon); the coach waits
+    for the window (the reference game is one half of 3000: window 2000..2999 with the default 1000) and a
+    stoppage, then sends the configured players (2, 3, 6) with types unused so far (the fake refuses used ones
+    like the server, no_left_of_that_type); refused in play_on, again at the next stoppage; once made, never
+    again."""
+    params = reference_param_lines(shared_dir)
+    ps = from_messages([parse(line) for line in params])
+    assert (ps.server.half_time_cycles, ps.server.nr_normal_halfs) == (3000, 1)
+    fake = FakeCoachPort(params)
+    try:
+        proc = coach(fake.port, "--wait", "3")
+        assert proc.stdout is not None
+        assert proc.stdout.readline().strip() == "connected l"
+        proc.stdout.readline()
+        kick_off = dict(fake.types)
+        n0 = len(fake.received)
+        fake.say("(hear 0 referee kick_off_l)")
+        fake.say("(hear 1 referee play_on)")
+        fake.say("(hear 1500 referee kick_in_r)")  # a stoppage, but too early
+        fake.say("(hear 1510 referee play_on)")
+        fake.say("(hear 2100 referee play_on)")
+        time.sleep(0.5)
+        assert not any(c.startswith("(change_player_type") for c in fake.received[n0:])
+
+        def changes(n: int) -> list[str]:
+            deadline = time.monotonic() + 3.0
+            while len(got := [c for c in fake.received[n0:] if c.startswith("(change_player_type")]) < n:
+                assert time.monotonic() < deadline, got
+                time.sleep(0.02)
+            return got
+
+        # a stoppage over before the commands arrive: the fake is back in play_on and refuses them
+        fake._send("(hear 2150 referee kick_in_l)")
+        subs = changes(3)
+        new = {int(c.split()[1]): int(c.split()[2].rstrip(")")) for c in subs}
+        assert list(new) == [2, 3, 6]
+        assert len(set(new.values())) == 3 and not set(new.values()) & set(kick_off.values())  # unused types
+        time.sleep(0.3)
+        fake.say("(hear 2200 referee free_kick_l)")  # tried again at the next one
+        assert changes(6) == subs + subs
+        fake.say("(hear 2300 referee goal_l_1)")  # nothing left to do
+        fake.say("(hear 3000 referee time_over)")
+        _, err = proc.communicate(timeout=10)
+        assert proc.returncode == 0, err
+        assert [c for c in fake.received[n0:] if c.startswith("(change_player_type")] == subs + subs
+        assert fake.types == kick_off | new
+        assert err.count("substituted (type") == 3 and "WARNING" not in err, err
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+        fake.close()

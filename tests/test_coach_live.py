@@ -186,3 +186,80 @@ def test_a_failing_coach_is_one_line_and_the_team_plays_on(rcssserver: str, tmp_
     time.sleep(0.5)
     assert processes_mentioning(str(tmp_path / "logs-TeamA")) == []
     assert processes_mentioning(str(tmp_path / "logs-TeamB")) == []
+
+
+def test_coach_substitutes_tired_players_at_a_stoppage(rcssserver: str, tmp_path: Path) -> None:
+    """A 200-cycle half (all of it inside the default 1000-cycle window); at cycle 60 the trainer stops play
+    (free_kick_l). The coach's in-game substitutions, checked in the server's own logs: its text log has
+    change_player_type for 2, 3 and 6 (the default unums) at a time > 0 with types unused at the kick-off, and
+    the game log shows each of them with his new type and his stamina capacity back at
+    server::stamina_capacity, while the others' keep falling."""
+    from team.replay.rcg import read_rcg
+
+    fdir = formation_dir(tmp_path)
+    port = free_udp_port_block(3)
+    logs = tmp_path / "server"
+    logs.mkdir()
+    team_logs = tmp_path / "logs"
+    args = server_args(port, str(logs), cycles=200, synch=True, connect_wait=100000,
+                       extra=("server::coach_w_referee=1",))  # fmt: skip
+    with LocalServer(rcssserver, args, port, str(tmp_path)) as server:
+        team = subprocess.Popen(
+            [sys.executable, "-m", "team", "start", "--host", "127.0.0.1", "--port", str(port),
+             "--team", "DelaunayFC", "--synch", "--formation-dir", str(fdir), "--log-dir", str(team_logs)],
+            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+        )  # fmt: skip
+        trainer = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+        trainer.settimeout(0.5)
+        try:
+            read_until(team, r"11 players connected", 120)
+            read_until(team, r"coach assigned", 30)
+            addr: tuple[str, int] = ("127.0.0.1", port + 1)
+            trainer.sendto(b"(init (version 19))\x00", addr)
+            _, addr = trainer.recvfrom(65536)
+            trainer.sendto(b"(eye on)\x00", addr)
+            trainer.sendto(b"(start)\x00", addr)
+            stopped = False
+            deadline = time.monotonic() + 90
+            while server.running() and time.monotonic() < deadline:
+                try:
+                    msg, _ = trainer.recvfrom(65536)
+                except TimeoutError:
+                    continue
+                if msg.startswith(b"(think)"):  # synch mode: the trainer asks the time, then says done
+                    trainer.sendto(b"(look)\x00", addr)
+                    trainer.sendto(b"(done)\x00", addr)
+                    continue
+                hit = re.match(rb"\((?:ok look|see_global) (\d+)", msg)
+                if hit and int(hit.group(1)) >= 60 and not stopped:
+                    trainer.sendto(b"(change_mode free_kick_l)\x00", addr)
+                    stopped = True
+            assert stopped and server.wait(60) is not None, "the half did not end"
+            team.communicate(timeout=30)
+        finally:
+            trainer.close()
+            if team.poll() is None:
+                team.kill()
+    rcl = next(logs.glob("*.rcl")).read_text()
+    changes = re.findall(r"^(\d+),\d+\tRecv DelaunayFC_Coach: \(change_player_type (\d+) (\d+)\)", rcl, re.M)
+    kick_off = {int(u): int(t) for c, u, t in changes if c == "0"}
+    late = [(int(c), int(u), int(t)) for c, u, t in changes if c != "0"]
+    assert [u for _, u, _ in late] == [2, 3, 6], late
+    # types not on the field at the kick-off (rcssserver: each at most pt_max = 1 times a match), distinct
+    assert len({t for _, _, t in late}) == 3 and not {t for _, _, t in late} & set(kick_off.values())
+    when = late[0][0]
+    assert 60 <= when < 200 and all(c == when for c, _, _ in late)
+    game = read_rcg(next(logs.glob("*.rcg")))
+    full = float(game.server_param["stamina_capacity"])
+    frames = {f.time: f for f in game}
+    before, after = frames[when - 1], frames[max(t for t in frames if t <= when + 1)]
+    for u in (2, 3, 6):
+        assert after.player_state("l", u).capacity == pytest.approx(full, abs=50.0)  # restored
+        assert after.player_state("l", u).type == next(t for _, w, t in late if w == u)
+    spent = [u for u in range(2, 12) if before.player_state("l", u).capacity < full - 1.0]
+    assert spent, "nobody had used any capacity before the stoppage: the check would prove nothing"
+    for u in set(range(2, 12)) - {2, 3, 6}:
+        assert after.player_state("l", u).capacity <= before.player_state("l", u).capacity
+    coach_log = (team_logs / "DelaunayFC-coach.log").read_text()
+    assert coach_log.count("substituted (type") == 3
+    assert not re.search(r"refused|\(error|WARNING|ERROR", coach_log), coach_log

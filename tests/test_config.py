@@ -72,6 +72,14 @@ def test_formation_dir_override(tmp_path: Path) -> None:
         ("team: Bad.Name\n", r"field 'team': 'Bad.Name' is not 1-15 characters"),
         ("team: ABCDEFGHIJKLMNOP\n", r"field 'team'"),
         ("server_timeout: 0\n", r"field 'server_timeout'"),
+        ("substitutions: [2]\n", r"field 'substitutions': expected dict, got \[2\]"),
+        ("substitutions:\n  when: 5\n", r"unknown field 'substitutions\.when' \(known: before_end, unums\)"),
+        ("substitutions:\n  before_end: -1\n", r"'substitutions\.before_end': -1 must be >= 0 cycles"),
+        ("substitutions:\n  before_end: soon\n", r"'substitutions\.before_end': expected int, got 'soon'"),
+        ("substitutions:\n  unums: 2\n", r"'substitutions\.unums': expected list, got 2"),
+        ("substitutions:\n  unums: [2, 1]\n", r"'substitutions\.unums': 1 is not a field player's number 2"),
+        ("substitutions:\n  unums: [2, x]\n", r"'substitutions\.unums': 'x' is not a field player's number"),
+        ("substitutions:\n  unums: [3, 3]\n", r"'substitutions\.unums': \[3, 3\] names a player twice"),
     ],
 )
 def test_bad_fields_give_one_line_errors(tmp_path: Path, edit: str, pattern: str) -> None:
@@ -81,6 +89,14 @@ def test_bad_fields_give_one_line_errors(tmp_path: Path, edit: str, pattern: str
     with pytest.raises(ConfigError, match=pattern) as info:
         load_config(cfg_path)
     assert "\n" not in str(info.value)
+
+
+def test_substitutions_default_and_given(tmp_path: Path) -> None:
+    """Absent: the coach substitutes 2, 3, 6 in the last 1000 cycles; given: as written; 0 switches it off."""
+    cfg = load_config(write(tmp_path, GOOD))
+    assert (cfg.sub_before_end, cfg.sub_unums) == (1000, (2, 3, 6))
+    cfg = load_config(write(tmp_path, GOOD + "substitutions:\n  before_end: 0\n  unums: [7, 11]\n"))
+    assert (cfg.sub_before_end, cfg.sub_unums) == (0, (7, 11))
 
 
 def test_missing_formation_file_is_named(tmp_path: Path) -> None:
