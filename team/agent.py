@@ -733,7 +733,8 @@ class Agent:
             snap = wb.snapshot(v.x, v.y, v.vx, v.vy, v.body, ball, v.ball_vel, mates, v.opponents, mode,
                                self.unum, self._p, self.goalie, types=v.types, ptype=v.ptype,
                                mate_types=v.mate_types)
-            action = wb.choose(snap, allow_hold=self._holds < HOLD_MAX)
+            # the goalie never holds: he plays the ball away at once (see candidates.generate)
+            action = wb.choose(snap, allow_hold=self._holds < HOLD_MAX and not self.goalie)
         self.last_action = action.kind
         self._holds = self._holds + 1 if action.kind == "hold" else 0
         self._intent = None

@@ -855,3 +855,27 @@ def test_forwards_wait_on_the_offside_line_when_we_have_the_ball() -> None:
     theirs = Agent(forms, unum=10, positioning_only=False)
     theirs.decide_view(view(x=-5.0, y=-25.0, ball=ball, opponents=(*back, PlayerInfo(9, 0.4, 0.0))))
     assert theirs.last_action != "line"
+
+
+def test_goalie_with_the_ball_at_his_feet_plays_it_away_at_once() -> None:
+    """A back pass he may not catch, at his feet in our box with an opponent 8 m away: the goalie kicks it
+    away (a pass or a clear: the ball leaves at >= 1 m/cycle by the doc §5.3 kick model), while a field
+    player in the same spot may hold or dribble. The goalie's holds and dribbles there came before 12 goals
+    in 20 halves against helios."""
+    team = (mate(2, -38.0, -15.0), mate(3, -36.0, 12.0), mate(6, -30.0, 0.0))
+    opps = (PlayerInfo(9, -40.0, 3.0), PlayerInfo(10, -35.0, -5.0))
+    for body in (0.0, 90.0, 180.0, -60.0):
+        a = agent(1, goalie=True)
+        a._kicks.kicked("ours", 0)  # the server would call a catch a back pass now
+        a._kicks.kicked("ours", 1)
+        v = view(x=-48.0, y=2.0, body=body, ball=(-47.5, 2.3), teammates=team, opponents=opps, time=20)
+        name, args = cmd_of(a.decide_view(v))
+        assert name == "kick" and a.last_action in ("pass", "clear", "through"), (body, name, a.last_action)
+        vx, vy = kick_result(-48.0, 2.0, body, -47.5, 2.3, args[0], args[1])
+        assert math.hypot(vx, vy) >= 1.0, (body, args)
+    kinds = set()
+    for body in (0.0, 90.0, 180.0, -60.0):
+        b = agent(4)
+        b.decide_view(view(x=-48.0, y=2.0, body=body, ball=(-47.5, 2.3), teammates=team, opponents=opps))
+        kinds.add(b.last_action)
+    assert kinds & {"hold", "dribble"}, kinds  # the control: the rule is the goalie's

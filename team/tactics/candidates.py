@@ -110,9 +110,12 @@ def set_piece_rules(play_mode: str) -> tuple[bool, bool]:
 
 
 def generate(snap: Snapshot) -> list[Candidate]:
-    """All candidate kicks for the ball holder; dribbles only where the play mode allows a second touch."""
+    """All candidate kicks for the ball holder; dribbles only where the play mode allows a second touch, and
+    never by the goalie (he has the ball at his feet only when he could not catch it, in our box: his holds
+    and dribbles there were our last touch before 12 goals in 20 halves against helios)."""
     out: list[Candidate] = []
     may_dribble, may_shoot = set_piece_rules(snap.play_mode)
+    may_dribble = may_dribble and not snap.goalie
     accel = kick_accel(snap)
     decay = snap.me_params.ball_decay
     bx, by = snap.ball_x, snap.ball_y
