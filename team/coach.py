@@ -520,10 +520,12 @@ class TiredSubs:
     done: set[int] = field(default_factory=set)
     used: Counter[int] | None = None  # type -> uses: the types on the field at the first look, then the subs'
     refused: int = 0  # refusals other than "in play_on" (no_subs_left, a type rule): give up after a few
+    tried: tuple[int | None, str | None] | None = None  # (time, referee message) of the last attempt
 
     def plan(self, state: CoachState) -> list[tuple[int, int]]:
-        """The changes (unum, type) due in the coach's current state."""
-        if self.refused >= 3:
+        """The changes (unum, type) due in the coach's current state: one attempt per referee message (the
+        players' says heard in between must not resend them)."""
+        if self.refused >= 3 or self.tried == (state.time, state.mode):
             return []
         left = self.subs_max - len(self.done)
         due = tired_plan(state.time, state.mode, self.window, self.unums, self.done, left)
@@ -545,6 +547,7 @@ class TiredSubs:
         stoppage."""
         first = len(link.state.replies)
         plan = self.plan(link.state)
+        self.tried = (link.state.time, link.state.mode)
         for u, t in plan:
             link.send(f"(change_player_type {u} {t})")
         try:

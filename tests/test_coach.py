@@ -397,8 +397,11 @@ def test_coach_substitutes_tired_players_at_the_first_stoppage_late_in_the_game(
         new = {int(c.split()[1]): int(c.split()[2].rstrip(")")) for c in subs}
         assert list(new) == [2, 3, 6]
         assert len(set(new.values())) == 3 and not set(new.values()) & set(kick_off.values())  # unused types
+        for k in range(3):  # players' says heard in between do not resend them
+            fake.say(f'(hear {2151 + k} (p "Foo" 4) "k")')
         time.sleep(0.3)
-        fake.say("(hear 2200 referee free_kick_l)")  # tried again at the next one
+        assert changes(3) == subs
+        fake.say("(hear 2200 referee free_kick_l)")  # tried again at the next stoppage
         assert changes(6) == subs + subs
         fake.say("(hear 2300 referee goal_l_1)")  # nothing left to do
         fake.say("(hear 3000 referee time_over)")
