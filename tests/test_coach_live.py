@@ -60,22 +60,33 @@ def read_until(proc: subprocess.Popen, pattern: str, timeout: float) -> str:
     raise AssertionError(f"no line matching {pattern!r}; saw {seen}, status {proc.poll()}")
 
 
-def test_coach_sets_the_assigned_types_before_the_kick_off(rcssserver: str, tmp_path: Path) -> None:
-    from team.replay.rcg import read_rcg, slot_index
-
+def trainer_setup(tmp_path: Path, cycles: int) -> tuple[Path, int, Path, Path, list[str]]:
+    """Formation dir, free port block, server and team log dirs, and the args of a synch server with a
+    trainer port (server::coach_w_referee=1) for a half of ``cycles``."""
     fdir = formation_dir(tmp_path)
     port = free_udp_port_block(3)
     logs = tmp_path / "server"
     logs.mkdir()
-    team_logs = tmp_path / "logs"
-    args = server_args(port, str(logs), cycles=20, synch=True, connect_wait=100000,
+    args = server_args(port, str(logs), cycles=cycles, synch=True, connect_wait=100000,
                        extra=("server::coach_w_referee=1",))  # fmt: skip
+    return fdir, port, logs, tmp_path / "logs", args
+
+
+def launch_team(port: int, fdir: Path, team_logs: Path) -> subprocess.Popen:
+    """Our launcher (11 players and the coach) in synch mode."""
+    return subprocess.Popen(
+        [sys.executable, "-m", "team", "start", "--host", "127.0.0.1", "--port", str(port),
+         "--team", "DelaunayFC", "--synch", "--formation-dir", str(fdir), "--log-dir", str(team_logs)],
+        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+    )  # fmt: skip
+
+
+def test_coach_sets_the_assigned_types_before_the_kick_off(rcssserver: str, tmp_path: Path) -> None:
+    from team.replay.rcg import read_rcg, slot_index
+
+    fdir, port, logs, team_logs, args = trainer_setup(tmp_path, 20)
     with LocalServer(rcssserver, args, port, str(tmp_path)) as server:
-        team = subprocess.Popen(
-            [sys.executable, "-m", "team", "start", "--host", "127.0.0.1", "--port", str(port),
-             "--team", "DelaunayFC", "--synch", "--formation-dir", str(fdir), "--log-dir", str(team_logs)],
-            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-        )  # fmt: skip
+        team = launch_team(port, fdir, team_logs)
         try:
             read_until(team, r"11 players connected", 120)
             line = read_until(team, r"coach assigned", 30)
@@ -196,19 +207,9 @@ def test_coach_substitutes_tired_players_at_a_stoppage(rcssserver: str, tmp_path
     server::stamina_capacity, while the others' keep falling."""
     from team.replay.rcg import read_rcg
 
-    fdir = formation_dir(tmp_path)
-    port = free_udp_port_block(3)
-    logs = tmp_path / "server"
-    logs.mkdir()
-    team_logs = tmp_path / "logs"
-    args = server_args(port, str(logs), cycles=200, synch=True, connect_wait=100000,
-                       extra=("server::coach_w_referee=1",))  # fmt: skip
+    fdir, port, logs, team_logs, args = trainer_setup(tmp_path, 200)
     with LocalServer(rcssserver, args, port, str(tmp_path)) as server:
-        team = subprocess.Popen(
-            [sys.executable, "-m", "team", "start", "--host", "127.0.0.1", "--port", str(port),
-             "--team", "DelaunayFC", "--synch", "--formation-dir", str(fdir), "--log-dir", str(team_logs)],
-            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-        )  # fmt: skip
+        team = launch_team(port, fdir, team_logs)
         trainer = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
         trainer.settimeout(0.5)
         try:
