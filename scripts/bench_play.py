@@ -10,7 +10,9 @@ of the team unchanged: the issue's "our own SBSP-positioned variant".
 Per half and in total: score, shots/passes (team.replay.stats), the metres our field players ran (least, mean)
 and the goalie,
 cycles any of our players stood outside the pitch (max per player), our set plays and how many of them ran
-into the server's time limit (a drop_ball right after them), and Python exceptions in our player logs.
+into the server's time limit (a drop_ball right after them), Python exceptions in our player logs, and in
+total the goals conceded per sixth of the half (half of helios' goals came in the last third while our
+defenders were tired).
 """
 
 from __future__ import annotations
@@ -28,6 +30,7 @@ HELIOS = "/opt/src/helios-base/src/start.sh -h {host} -p {port} -t {team}"
 ROOT = Path(__file__).resolve().parents[1]
 TEAM_CONF = ROOT / "conf" / "team.yaml"
 SETPLAYS = ("kick_off", "free_kick", "kick_in", "corner_kick", "goal_kick", "indirect_free_kick")
+PERIODS = 6  # the conceded goals are counted per sixth of the half (500 cycles of 3000)
 JUMP = 3.0  # m per cycle: a larger displacement is a move / the referee's push, not running
 _REF = re.compile(r"^(\d+),(\d+)\t\(referee (\S+)\)")
 
@@ -49,6 +52,7 @@ class Half:
     shots: int = 0
     their_shots: int = 0
     passes: int = 0
+    conceded_at: list[int] = field(default_factory=list)  # game times of the goals against us
     notes: list[str] = field(default_factory=list)
 
 
@@ -76,14 +80,36 @@ def run_figures(rcg: Path, side: str = "l") -> tuple[list[float], list[int]]:
     return run, out
 
 
-def setplay_figures(rcl: Path, side: str = "l") -> tuple[int, int, int]:
-    """(our set plays, those followed by drop_ball, longest duration in cycles) from the referee lines."""
+def referee_events(rcl: Path) -> list[tuple[int, str]]:
+    """(time, message) of every referee line of the server's text log, in order."""
     events = []
     with open(rcl, encoding="utf-8", errors="replace") as fh:
         for line in fh:
             m = _REF.match(line)
             if m:
                 events.append((int(m.group(1)), m.group(3)))
+    return events
+
+
+def conceded_times(events: list[tuple[int, str]], side: str = "l") -> list[int]:
+    """Game times of the goals scored against ``side`` (referee ``goal_r_N`` against the left side)."""
+    other = "r" if side == "l" else "l"
+    return [t for t, msg in events if re.fullmatch(rf"goal_{other}_\d+", msg)]
+
+
+def by_period(times: list[int], cycles: int, periods: int = PERIODS) -> list[int]:
+    """How many of ``times`` fall in each of ``periods`` equal parts of a half of ``cycles`` (a goal at the
+    final whistle, time == cycles, counts in the last part)."""
+    size = max(cycles // periods, 1)
+    counts = [0] * periods
+    for t in times:
+        counts[min(max(t, 0) // size, periods - 1)] += 1
+    return counts
+
+
+def setplay_figures(rcl: Path, side: str = "l") -> tuple[int, int, int]:
+    """(our set plays, those followed by drop_ball, longest duration in cycles) from the referee lines."""
+    events = referee_events(rcl)
     n = stalled = longest = 0
     for (t, mode), nxt in itertools.pairwise(events):
         if not any(mode == f"{b}_{side}" for b in SETPLAYS):
@@ -159,6 +185,7 @@ def play_half(cycles: int, log_dir: Path, opponent: str, player_log_level: str =
             h.notes.append(f"stats: {exc}")
     if result.rcl is not None:
         h.setplays, h.stalled, h.slowest = setplay_figures(result.rcl)
+        h.conceded_at = conceded_times(referee_events(result.rcl))
     h.exceptions = exceptions_in(log_dir, result.left)
     return h
 
@@ -219,6 +246,9 @@ def main(argv: list[str] | None = None) -> int:
     print(f"shots per half: ours {shots / n * scale:.1f}, theirs {their_shots / n * scale:.1f} "
           f"(goals per shot: ours {sum(h.ours for h in halves) / max(shots, 1):.2f}, "
           f"theirs {sum(h.theirs for h in halves) / max(their_shots, 1):.2f})")
+    when = by_period([t for h in halves for t in h.conceded_at], args.cycles)
+    print(f"conceded by {args.cycles // PERIODS}-cycle period of the half: {' '.join(map(str, when))} "
+          "(tiring defenders show late)")
     diffs = [(h.ours - h.theirs) * scale for h in halves]
     mean_diff = sum(diffs) / n
     sd = math.sqrt(sum((d - mean_diff) ** 2 for d in diffs) / (n - 1)) if n > 1 else 0.0

@@ -77,3 +77,27 @@ def test_a_terminated_bench_says_so_in_one_line_and_stops_all(rcssserver: str, t
     assert proc.returncode == 130, err
     assert err.strip().splitlines() == ["bench_play: interrupted in half 1; all processes stopped"]
     assert processes_mentioning(str(logs)) == []
+
+
+def test_conceded_times_read_the_referee_goals_only(tmp_path: Path) -> None:
+    """Hand-written rcl lines: goal_r_N counts against the left side (goal_kick_r, a say mentioning a goal
+    and the left's own goals do not), goal_l_N against the right."""
+    bp = _bench_play()
+    rcl = tmp_path / "m.rcl"
+    rcl.write_text("\n".join([
+        "0,0\t(referee kick_off_l)",
+        "120,0\t(referee goal_kick_r)",
+        '130,0\tRecv Foo_2: (say "goal_r_9")',
+        "400,0\t(referee goal_r_1)",
+        "400,1\t(referee kick_off_l)",
+        "2999,0\t(referee goal_l_1)",
+        "3000,0\t(referee goal_r_12)",
+        "3000,0\t(referee time_over)",
+    ]) + "\n")
+    events = bp.referee_events(rcl)
+    assert events[:2] == [(0, "kick_off_l"), (120, "goal_kick_r")] and len(events) == 7
+    assert bp.conceded_times(events) == [400, 3000]
+    assert bp.conceded_times(events, "r") == [2999]
+    # per sixth of a 3000-cycle half (0-499, 500-999, ...): 2999 and 3000 (the final whistle) in the last
+    assert bp.by_period([400, 2999, 3000, 500, 1499], 3000) == [1, 1, 1, 0, 0, 2]
+    assert bp.by_period([], 300) == [0] * 6
