@@ -107,9 +107,8 @@ def by_period(times: list[int], cycles: int, periods: int = PERIODS) -> list[int
     return counts
 
 
-def setplay_figures(rcl: Path, side: str = "l") -> tuple[int, int, int]:
-    """(our set plays, those followed by drop_ball, longest duration in cycles) from the referee lines."""
-    events = referee_events(rcl)
+def setplay_figures(events: list[tuple[int, str]], side: str = "l") -> tuple[int, int, int]:
+    """(our set plays, those followed by drop_ball, longest duration in cycles) from the referee events."""
     n = stalled = longest = 0
     for (t, mode), nxt in itertools.pairwise(events):
         if not any(mode == f"{b}_{side}" for b in SETPLAYS):
@@ -184,8 +183,9 @@ def play_half(cycles: int, log_dir: Path, opponent: str, player_log_level: str =
         except (ValueError, OSError) as exc:  # the stats are extras; the bench figures stand without them
             h.notes.append(f"stats: {exc}")
     if result.rcl is not None:
-        h.setplays, h.stalled, h.slowest = setplay_figures(result.rcl)
-        h.conceded_at = conceded_times(referee_events(result.rcl))
+        events = referee_events(result.rcl)
+        h.setplays, h.stalled, h.slowest = setplay_figures(events)
+        h.conceded_at = conceded_times(events)
     h.exceptions = exceptions_in(log_dir, result.left)
     return h
 
