@@ -860,7 +860,7 @@ def test_forwards_wait_on_the_offside_line_when_we_have_the_ball() -> None:
 def test_goalie_with_the_ball_at_his_feet_plays_it_away_at_once() -> None:
     """A back pass he may not catch, at his feet in our box with an opponent 8 m away: the goalie kicks it
     away (a pass or a clear: the ball leaves at >= 1 m/cycle by the doc §5.3 kick model), while a field
-    player in the same spot may hold or dribble. The goalie's holds and dribbles there came before 12 goals
+    player in the same spot may hold or dribble. The goalie's holds and dribbles there came before 9 goals
     in 20 halves against helios."""
     team = (mate(2, -38.0, -15.0), mate(3, -36.0, 12.0), mate(6, -30.0, 0.0))
     opps = (PlayerInfo(9, -40.0, 3.0), PlayerInfo(10, -35.0, -5.0))

@@ -112,7 +112,7 @@ def set_piece_rules(play_mode: str) -> tuple[bool, bool]:
 def generate(snap: Snapshot) -> list[Candidate]:
     """All candidate kicks for the ball holder; dribbles only where the play mode allows a second touch, and
     never by the goalie (he has the ball at his feet only when he could not catch it, in our box: his holds
-    and dribbles there were our last touch before 12 goals in 20 halves against helios)."""
+    and dribbles there were our last touch before 9 goals in 20 halves against helios)."""
     out: list[Candidate] = []
     may_dribble, may_shoot = set_piece_rules(snap.play_mode)
     may_dribble = may_dribble and not snap.goalie
