@@ -201,10 +201,10 @@ def test_a_failing_coach_is_one_line_and_the_team_plays_on(rcssserver: str, tmp_
 
 def test_coach_substitutes_tired_players_at_a_stoppage(rcssserver: str, tmp_path: Path) -> None:
     """A 200-cycle half (all of it inside the default 1000-cycle window); at cycle 60 the trainer stops play
-    (free_kick_l). The coach's in-game substitutions, checked in the server's own logs: its text log has
-    change_player_type for 2, 3 and 6 (the default unums) at a time > 0 with types unused at the kick-off, and
-    the game log shows each of them with his new type and his stamina capacity back at
-    server::stamina_capacity, while the others' keep falling."""
+    (free_kick_l) unless the game stopped itself before. The coach's in-game substitutions, checked in the
+    server's own logs: its text log has change_player_type for 2, 3 and 6 (the default unums) at a stoppage
+    it announced, with types unused at the kick-off, and the game log shows each of them with his new type
+    and his stamina capacity back at server::stamina_capacity, while the others' keep falling."""
     from team.replay.rcg import read_rcg
 
     fdir, port, logs, team_logs, args = trainer_setup(tmp_path, 200)
@@ -241,26 +241,36 @@ def test_coach_substitutes_tired_players_at_a_stoppage(rcssserver: str, tmp_path
             trainer.close()
             if team.poll() is None:
                 team.kill()
-    rcl = next(logs.glob("*.rcl")).read_text()
-    changes = re.findall(r"^(\d+),\d+\tRecv DelaunayFC_Coach: \(change_player_type (\d+) (\d+)\)", rcl, re.M)
-    kick_off = {int(u): int(t) for c, u, t in changes if c == "0"}
-    late = [(int(c), int(u), int(t)) for c, u, t in changes if c != "0"]
-    assert [u for _, u, _ in late] == [2, 3, 6], late
-    # types not on the field at the kick-off (rcssserver: each at most pt_max = 1 times a match), distinct
-    assert len({t for _, _, t in late}) == 3 and not {t for _, _, t in late} & set(kick_off.values())
-    when = late[0][0]
-    assert 60 <= when < 200 and all(c == when for c, _, _ in late)
+    # the server's own record (rcg): the types of 2, 3 and 6, and only theirs, change once after the kick-off,
+    # to types unused at the kick-off (each type at most pt_max = 1 times a match)
     game = read_rcg(next(logs.glob("*.rcg")))
     full = float(game.server_param["stamina_capacity"])
-    frames = {f.time: f for f in game}
-    before, after = frames[when - 1], frames[max(t for t in frames if t <= when + 1)]
-    for u in (2, 3, 6):
-        assert after.player_state("l", u).capacity == pytest.approx(full, abs=50.0)  # restored
-        assert after.player_state("l", u).type == next(t for _, w, t in late if w == u)
+    frames = [f for f in game if f.time >= 1]
+    kick_off = {u: frames[0].player_state("l", u).type for u in range(1, 12)}
+    i = next(k for k, f in enumerate(frames)
+             if any(f.player_state("l", u).type != kick_off[u] for u in range(1, 12)))
+    before, after = frames[i - 1], frames[i]
+    types = {u: after.player_state("l", u).type for u in range(1, 12)}
+    new = {u: t for u, t in types.items() if t != kick_off[u]}
+    assert sorted(new) == [2, 3, 6], new
+    assert len(set(new.values())) == 3 and not set(new.values()) & set(kick_off.values())
+    # (no check of the frames' play mode: a free kick taken within the cycle leaves no stopped frame; the
+    # server itself refuses changes in play_on)
+    assert all({u: f.player_state("l", u).type for u in new} == new for f in frames[i:])  # once only
+    for u in new:
+        # restored, less at most one cycle's recovery of the new type (its stamina_inc_max)
+        inc = float(game.player_types[new[u]]["stamina_inc_max"])
+        assert full - inc - 1.0 <= after.player_state("l", u).capacity <= full
     spent = [u for u in range(2, 12) if before.player_state("l", u).capacity < full - 1.0]
     assert spent, "nobody had used any capacity before the stoppage: the check would prove nothing"
-    for u in set(range(2, 12)) - {2, 3, 6}:
+    for u in set(range(2, 12)) - set(new):
         assert after.player_state("l", u).capacity <= before.player_state("l", u).capacity
+    # the coach's commands in the server's text log: the last three are these (a batch refused because play
+    # had resumed may come before them, at an earlier stoppage), none at the kick-off for 2, 3, 6 twice
+    rcl = next(logs.glob("*.rcl")).read_text()
+    late = [(int(u), int(t)) for c, u, t in re.findall(
+        r"^(\d+),\d+\tRecv DelaunayFC_Coach: \(change_player_type (\d+) (\d+)\)", rcl, re.M) if c != "0"]
+    assert late[-3:] == sorted(new.items()), late
     coach_log = (team_logs / "DelaunayFC-coach.log").read_text()
     assert coach_log.count("substituted (type") == 3
     assert not re.search(r"refused|\(error|WARNING|ERROR", coach_log), coach_log
