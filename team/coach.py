@@ -494,7 +494,7 @@ def idle(link: CoachLink, keepalive: float = KEEPALIVE_SECONDS, subs: TiredSubs 
         if link.pump_batch(keepalive):
             unanswered = 0
             link.state.awaiting.clear()
-            if subs is not None and subs.due(link):
+            if subs is not None:
                 subs.make(link)
             continue
         if unanswered >= 2:
@@ -538,15 +538,13 @@ class TiredSubs:
                                  allow_mult_default_type=self.allow_mult_default_type)
         return [(u, types[u]) for u in due if u in types]
 
-    def due(self, link: CoachLink) -> bool:
-        """Whether a substitution is due now."""
-        return bool(self.plan(link.state))
-
     def make(self, link: CoachLink) -> None:
-        """Send the due changes and read the replies: a refusal in play_on leaves the player for the next
-        stoppage."""
-        first = len(link.state.replies)
+        """Send the changes due now (none: nothing) and read the replies: a refusal in play_on leaves the
+        player for the next stoppage."""
         plan = self.plan(link.state)
+        if not plan:
+            return
+        first = len(link.state.replies)
         self.tried = (link.state.time, link.state.mode)
         for u, t in plan:
             link.send(f"(change_player_type {u} {t})")
@@ -559,8 +557,8 @@ class TiredSubs:
         for (u, t), r in zip(plan, link.state.replies[first:], strict=False):
             if r.ok:
                 self.done.add(u)
-                if self.used is not None:
-                    self.used[t] += 1
+                assert self.used is not None  # set by plan()
+                self.used[t] += 1
                 log.info("time %s: tired player %d substituted (type %d)", link.state.time, u, t)
             elif "playon" not in r.text:
                 self.refused += 1
