@@ -182,3 +182,74 @@ def test_the_value_rises_faster_in_their_half() -> None:
     gain_theirs = field_value(35.0, 0.0) - field_value(20.0, 0.0)
     assert gain_theirs > 1.5 * gain_ours
     assert field_value(35.0, 0.0) >= 1.45 * field_value(20.0, 0.0)
+
+
+# ---- foul risk: rcssserver's charge rule (Referee::checkFoul) ---------------------------------------------
+
+
+def _server_charge(tackler: tuple[float, float], ball: tuple[float, float], opp: tuple[float, float],
+                   opp_body: float, kickable: float) -> bool:
+    """checkFoul's geometry transcribed step by step: kickable, nearer than the ball, the relative vector
+    rotated by minus the tackler->ball angle in front (x >= 0) within the two sizes (+ our noise margin)
+    sideways, and the opponent's body within pi/2 of that angle."""
+    from team.tactics.tackle import FOUL_MARGIN, FOUL_SIZES
+
+    if math.dist(opp, ball) > kickable:
+        return False
+    ball_dist2 = (ball[0] - tackler[0]) ** 2 + (ball[1] - tackler[1]) ** 2
+    ball_angle = math.atan2(ball[1] - tackler[1], ball[0] - tackler[0])
+    rx, ry = opp[0] - tackler[0], opp[1] - tackler[1]
+    if rx * rx + ry * ry > ball_dist2:
+        return False
+    c, s = math.cos(-ball_angle), math.sin(-ball_angle)
+    x, y = rx * c - ry * s, rx * s + ry * c
+    if x < 0.0 or abs(y) > FOUL_SIZES + FOUL_MARGIN:
+        return False
+    rel = math.radians(opp_body) - ball_angle
+    diff = math.atan2(math.sin(rel), math.cos(rel))
+    return abs(diff) <= math.pi * 0.5
+
+
+@pytest.mark.parametrize(("opp", "body", "risk"), [
+    ((-44.6, 0.1), 0.0, True),     # between us and the ball, facing away from us (tackling through him)
+    ((-44.6, 0.1), 180.0, False),  # the same spot facing us
+    ((-44.6, 1.5), 0.0, False),    # beside the line to the ball
+    ((-43.5, 0.0), 0.0, False),    # beyond the ball
+    ((-45.5, 0.0), 0.0, False),    # behind us
+])
+def test_foul_risk_hand_cases(opp: tuple[float, float], body: float, risk: bool) -> None:
+    from team.tactics.tackle import foul_risk
+
+    assert foul_risk(-45.0, 0.0, -43.9, 0.0, [(*opp, body)], kickable=1.2) is risk
+    # an unseen body counts as facing away, so only the geometry decides then
+    geometric = risk or body == 180.0
+    assert foul_risk(-45.0, 0.0, -43.9, 0.0, [(*opp, None)], kickable=1.2) is geometric
+
+
+@settings(max_examples=300, deadline=None)
+@given(st.floats(-2.0, 2.0), st.floats(-2.0, 2.0), st.floats(-1.5, 1.5), st.floats(-1.5, 1.5),
+       st.floats(-180.0, 180.0))
+def test_foul_risk_matches_the_servers_rule(bx: float, by: float, ox: float, oy: float, body: float) -> None:
+    from team.tactics.tackle import foul_risk
+
+    if math.hypot(bx, by) < 1e-3:
+        return
+    # measure-zero boundaries (rounding decides them differently in the two formulations) are skipped
+    along = (ox * bx + oy * by) / math.hypot(bx, by)
+    near_edge = (abs(along) < 1e-6 or abs(math.hypot(ox, oy) - math.hypot(bx, by)) < 1e-6
+                 or abs(math.dist((ox, oy), (bx, by)) - 1.0) < 1e-6
+                 or abs(abs((body - math.degrees(math.atan2(by, bx)) + 180.0) % 360.0 - 180.0) - 90.0) < 1e-6)
+    if near_edge:
+        return
+    expected = _server_charge((0.0, 0.0), (bx, by), (ox, oy), body, 1.0)
+    assert foul_risk(0.0, 0.0, bx, by, [(ox, oy, body)], 1.0) is expected
+
+
+def test_should_tackle_refuses_a_charge_in_our_area_only():
+    from team.tactics import Snapshot
+    from team.tactics.tackle import should_tackle
+
+    # the dribbler between us and the ball, his back to us: a charge. In our box: no; at midfield: yes
+    for x0, ok in ((-45.0, False), (-5.0, True)):
+        s = Snapshot(x=x0, y=0.0, ball_x=x0 + 1.1, ball_y=0.0, body=0.0, opponents=[(9, x0 + 0.4, 0.1)])
+        assert should_tackle(s)[0] is ok, x0

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Iterable
 
 from team.geometry import to_local
 from team.tactics.snapshot import Snapshot
@@ -35,6 +36,49 @@ def tackle_worth_it(prob: float, opponent_controls: bool, we_reach_first: bool, 
     return prob >= need
 
 
+# rcssserver's charge rule (Referee::checkFoul): a tackle is a foul, detected with foul_detect_probability
+# (0.5), when an opponent who has the ball kickable and dashed stands between the tackler and the ball (nearer
+# than the ball, in the tackler->ball direction, within the two player sizes of its line) and faces within 90
+# degrees of that direction. 9 of our 47 fouls in 20 helios halves were in our penalty area: indirect free
+# kicks in our box, and helios scored within 150 cycles after 7 of them.
+FOUL_SIZES = 0.6  # player_size of the opponent + the tackler's (0.3 each, the same for every type)
+FOUL_MARGIN = 0.3  # m added to it (positions are seen with noise)
+AREA_X = -52.5 + 16.5
+AREA_Y = 20.16
+AREA_MARGIN = 1.0  # m: a tackler this near our penalty area counts as in it (the free kick is placed there)
+
+
+def foul_risk(x: float, y: float, bx: float, by: float,
+              opponents: Iterable[tuple[float, float, float | None]], kickable: float) -> bool:
+    """True when a tackle from (x, y) at the ball (bx, by) could be called a charge (the server's geometry).
+
+    ``opponents`` are (x, y, body or None); an unknown body counts as facing away from the tackler, and every
+    opponent is assumed to have dashed (we cannot see it). ``kickable`` is an opponent's kickable distance."""
+    dx, dy = bx - x, by - y
+    ball_d = math.hypot(dx, dy)
+    if ball_d <= 1e-9:
+        return False
+    ux, uy = dx / ball_d, dy / ball_d
+    ball_angle = math.degrees(math.atan2(dy, dx))
+    for ox, oy, body in opponents:
+        if math.hypot(bx - ox, by - oy) > kickable:
+            continue
+        rx, ry = ox - x, oy - y
+        if math.hypot(rx, ry) > ball_d:
+            continue
+        along, side = rx * ux + ry * uy, -rx * uy + ry * ux
+        if along < 0.0 or abs(side) > FOUL_SIZES + FOUL_MARGIN:
+            continue
+        if body is None or abs((body - ball_angle + 180.0) % 360.0 - 180.0) <= 90.0:
+            return True
+    return False
+
+
+def in_our_area(x: float, y: float, margin: float = AREA_MARGIN) -> bool:
+    """Inside our penalty area grown by ``margin`` (where a foul of ours gives an indirect free kick)."""
+    return x < AREA_X + margin and abs(y) < AREA_Y + margin
+
+
 def danger_at(x: float, y: float) -> float:
     """0..1: how dangerous an opponent with the ball at (x, y) is (1 near our goal, 0 from 50 m away)."""
     d = math.hypot(x + 52.5, y)
@@ -53,4 +97,7 @@ def should_tackle(snap: Snapshot, kickable: float | None = None) -> tuple[bool, 
     theirs = min((math.hypot(bx - o.x, by - o.y) for o in snap.opponents), default=math.inf)
     controls = theirs <= area + 0.2
     we_first = mine <= area or (mine < theirs - 1.0)
+    if in_our_area(snap.x, snap.y) and foul_risk(snap.x, snap.y, bx, by,
+                                                 ((o.x, o.y, o.body) for o in snap.opponents), area + 0.2):
+        return False, p
     return tackle_worth_it(p, controls, we_first, danger_at(bx, by)), p
