@@ -735,12 +735,20 @@ class Agent:
                 return cmd
         action = self._intended(v, ball, single)
         if action is None:
-            mates = wb.pass_targets(v.teammates)
-            snap = wb.snapshot(v.x, v.y, v.vx, v.vy, v.body, ball, v.ball_vel, mates, v.opponents, mode,
-                               self.unum, self._p, self.goalie, types=v.types, ptype=v.ptype,
-                               mate_types=v.mate_types)
-            # the goalie never holds: he plays the ball away at once (see candidates.generate)
-            action = wb.choose(snap, allow_hold=self._holds < HOLD_MAX and not self.goalie)
+            action = self._choose(v, ball, mode)
+        return self._carry_out(v, ball, mode, action, single)
+
+    def _choose(self, v: View, ball: tuple[float, float], mode: str) -> Action:
+        """The best with-ball action for this cycle's view (no command sent)."""
+        mates = wb.pass_targets(v.teammates)
+        snap = wb.snapshot(v.x, v.y, v.vx, v.vy, v.body, ball, v.ball_vel, mates, v.opponents, mode,
+                           self.unum, self._p, self.goalie, types=v.types, ptype=v.ptype,
+                           mate_types=v.mate_types)
+        # the goalie never holds: he plays the ball away at once (see candidates.generate)
+        return wb.choose(snap, allow_hold=self._holds < HOLD_MAX and not self.goalie)
+
+    def _carry_out(self, v: View, ball: tuple[float, float], mode: str, action: Action, single: bool) -> str:
+        """The command that carries out ``action`` (logged with its reason and success)."""
         self.last_action = action.kind
         self._holds = self._holds + 1 if action.kind == "hold" else 0
         self._intent = None
@@ -842,6 +850,12 @@ class Agent:
             if self._mode_age < sp.wait_cycles(base) and self._mode_age < sp.LATEST:
                 self.last_action = "wait"
                 return self._turn_to(v, 52.5, 0.0)[0] if not goalie_ball else "(turn 0)"
+            if sp.patient(base, ball[0], self._mode_age):
+                action = self._choose(v, ball, mode)
+                if action.success < sp.PATIENT_P:  # nobody free yet: wait for the others to get free
+                    self.last_action = "wait"
+                    return self._turn_to(v, 52.5, 0.0)[0] if not goalie_ball else "(turn 0)"
+                return self._carry_out(v, ball, mode, action, single=True)
             return self._with_ball(v, ball, mode, single=True)
         cmd = self._chase_cmd(v, ball, (0.0, 0.0), must=True)
         self.last_action = "to_ball"

@@ -15,6 +15,7 @@ from hypothesis import strategies as st
 
 from team.agent import Agent, View
 from team.behaviors import goalie as gk
+from team.behaviors import setplay as sp
 from team.behaviors import situation as sit
 from team.behaviors import without_ball as nb
 from team.tactics.snapshot import PlayerInfo
@@ -890,3 +891,26 @@ def test_no_tackle_through_a_dribbler_in_our_area() -> None:
         v = view(x=x0, y=0.0, body=0.0, ball=(x0 + 1.1, 0.0), opponents=(PlayerInfo(9, x0 + 0.4, 0.1),))
         name, _ = cmd_of(a.decide_view(v))
         assert (a.last_action == "tackle") is tackles, (x0, a.last_action, name)
+
+
+def _goal_kick_cycles(mates: tuple[PlayerInfo, ...], opps: tuple[PlayerInfo, ...]) -> int | None:
+    """Cycle of the goalie's goal kick (ball at the goal-area corner at his feet), None within 100."""
+    g = agent(1, goalie=True)
+    for cycle in range(100):
+        v = view(play_mode="goal_kick_l", time=cycle, x=-47.5, y=9.0, body=0.0, ball=(-47.0, 9.0),
+                 teammates=mates, opponents=opps)
+        if cmd_of(g.decide_view(v))[0] == "kick":
+            return cycle
+    return None
+
+
+def test_the_goal_kick_waits_for_a_free_receiver_but_not_too_long() -> None:
+    """Every receiver with an opponent at his shoulder: the goalie waits past WAIT for someone to get free,
+    and kicks by PATIENCE; with nobody of theirs near he kicks as soon as WAIT is over."""
+    mates = (mate(2, -31.0, -1.0), mate(3, -31.0, 7.0), mate(5, -28.0, 15.0), mate(6, -24.0, 3.0))
+    marked = tuple(PlayerInfo(9 + i, m.x + 0.8, m.y + 0.3) for i, m in enumerate(mates))
+    pressers = (PlayerInfo(2, -34.0, 14.0), PlayerInfo(3, -35.0, 2.0))
+    kicked = _goal_kick_cycles(mates, marked + pressers)
+    assert kicked is not None and sp.WAIT["goal_kick"] + 2 < kicked <= sp.PATIENCE + 1, kicked
+    free = _goal_kick_cycles(mates, ())
+    assert free is not None and free <= sp.WAIT["goal_kick"] + 1, free
