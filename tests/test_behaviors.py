@@ -914,3 +914,23 @@ def test_the_goal_kick_waits_for_a_free_receiver_but_not_too_long() -> None:
     assert kicked is not None and sp.WAIT["goal_kick"] + 2 < kicked <= sp.PATIENCE + 1, kicked
     free = _goal_kick_cycles(mates, ())
     assert free is not None and free <= sp.WAIT["goal_kick"] + 1, free
+
+
+@pytest.mark.parametrize(("unum", "dx", "full"), [
+    (4, -5.0, False),  # a defender 5 m behind his spot, ball in our half 10 m away: walks up (calm)
+    (4, 5.0, True),    # 5 m in front of it: a recovery run, full power
+])
+def test_forward_formation_moves_in_our_half_are_calm(unum: int, dx: float, full: bool) -> None:
+    """Defenders and midfielders spent a fifth of their above-recovery dash power running forward near the
+    ball in our half (helios halves, session 8) and sat below 4000 stamina when they had to run back."""
+    forms = {"before_kick_off": Linear(0.0), "normal": Linear(0.0)}
+    a = Agent(forms, unum=unum, positioning_only=False)
+    hx, hy = HOME[unum - 1]
+    ball = (-30.0, 5.0)
+    x = hx + dx
+    body = 0.0 if dx < 0 else 180.0
+    name, args = cmd_of(a.decide_view(view(x=x, y=hy, body=body, ball=ball, stamina=7000.0, capacity=1e5,
+                                           half_left=2500,
+                                           teammates=(mate(7, ball[0] - 0.3, ball[1]),))))
+    assert a.last_action == "formation" and name == "dash", (a.last_action, name)
+    assert (args[0] == pytest.approx(100.0)) is full, args
