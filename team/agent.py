@@ -66,8 +66,11 @@ RESERVE = 4000.0
 # walked to their spots at full power had spent 60 % of the capacity by cycle 1300 and were paced to 33.
 CALM_SHARE = 0.6
 RECOVER_GAP = 3.0  # m: a defender this far in front of his spot runs back urgently (ball in our half)
-FWD_CALM_X = 0.0  # ball behind this x: forward formation moves of defenders and midfielders are calm
-BEATEN_BALL_X = -100.0  # ball behind this x: a defender or midfielder the ball has passed runs back urgently
+# Ball behind this x: formation moves forward of defenders and midfielders are calm even near the ball.
+# Those runs took a fifth of their dash power above the recovery rate (helios halves, session 8); the holding
+# midfielder then spent 64 % of the half below 4000 stamina (tapered urgent runs), 15 % with the long
+# pacing fix, and helios scored 2.9 a half instead of 4.15.
+FWD_CALM_X = 0.0
 CALM_MIN = 20.0
 MAX_TOLERANCE = 2.5  # m: arrive radius far from the ball (no dithering around a drifting target)
 TOLERANCE_DIST = 12.0  # m of ball distance per extra metre of arrive radius (formation moves)
@@ -567,8 +570,6 @@ class Agent:
         # recovery runs: a defender whose spot lies behind him runs back at full power while the ball is in
         # our half (at the goals conceded against helios none of our field players was goal-side of the ball)
         back = self.row in self.marker_rows and ball[0] < 0.0 and tx < v.x - RECOVER_GAP
-        beaten = self.row in self.deep_marker_rows and ball[0] < BEATEN_BALL_X and ball[0] < v.x
-        back = back or (beaten and tx < v.x - RECOVER_GAP)
         forward_run = (tag == "formation" and self.row not in self.forward_rows and ball[0] < FWD_CALM_X
                        and tx > v.x + URGENT_GAP)
         # near the ball only real runs are urgent: small corrections of a target that drifts with the ball
