@@ -68,8 +68,8 @@ CALM_SHARE = 0.6
 RECOVER_GAP = 3.0  # m: a defender this far in front of his spot runs back urgently (ball in our half)
 # Ball behind this x: formation moves forward of defenders and midfielders are calm even near the ball.
 # Those runs took a fifth of their dash power above the recovery rate (helios halves, session 8); the holding
-# midfielder then spent 64 % of the half below 4000 stamina (tapered urgent runs), 15 % with the long
-# pacing fix, and helios scored 2.9 a half instead of 4.15.
+# midfielder then spent 64 % of the half below 4000 stamina (where urgent runs taper), 15-17 % without them,
+# and helios scored 2.90 a half instead of 4.15 (10 and 20 halves).
 FWD_CALM_X = 0.0
 CALM_MIN = 20.0
 MAX_TOLERANCE = 2.5  # m: arrive radius far from the ball (no dithering around a drifting target)
