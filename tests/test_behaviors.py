@@ -934,3 +934,11 @@ def test_forward_formation_moves_in_our_half_are_calm(unum: int, dx: float, full
                                            teammates=(mate(7, ball[0] - 0.3, ball[1]),))))
     assert a.last_action == "formation" and name == "dash", (a.last_action, name)
     assert (args[0] == pytest.approx(100.0)) is full, args
+
+
+def test_patience_only_for_goal_kicks_and_free_kicks_in_our_half() -> None:
+    """A kick-in taker stands outside the pitch while he waits; kick-offs have their own timing."""
+    assert sp.patient("goal_kick", -47.0, 20) and sp.patient("free_kick", -20.0, 49)
+    assert not sp.patient("free_kick", 10.0, 20)  # their half
+    assert not sp.patient("kick_in", -20.0, 20) and not sp.patient("kick_off", -0.1, 20)
+    assert not sp.patient("goal_kick", -47.0, sp.PATIENCE)

@@ -20,17 +20,20 @@ CLEARANCE = 9.15 + 0.85  # m from the ball at their set plays (the server pushes
 TAKER_TIE = 0.5  # m: teammates this much nearer than us take it
 
 
-# Our restarts in our half wait (after WAIT) until the best option keeps the ball with PATIENT_P, up to
-# PATIENCE cycles: the goalie's goal kicks, taken at once, went to helios with p 0.00-0.05 and 24 of 42 were
-# lost, 14 of those followed by a helios goal within 150 cycles (40 helios halves, session 7).
+# Our goal kicks and free kicks in our half wait (after WAIT) until the best option keeps the ball with
+# PATIENT_P, up to PATIENCE cycles: the goalie's goal kicks, taken at once, went to helios with p 0.00-0.05
+# and 24 of 42 were lost, 14 of those followed by a helios goal within 150 cycles (40 helios halves,
+# session 7).
+# Not kick-ins: their taker stands outside the pitch meanwhile.
 PATIENT_P = 0.6
 PATIENCE = 50  # cycles after the restart began (LATEST and the server's 100-cycle drop ball come later)
 PATIENT_X = 0.0  # ball behind this x
+PATIENT_BASES = ("goal_kick", "free_kick", "indirect_free_kick")
 
 
 def patient(base: str, ball_x: float, age: int) -> bool:
-    """Does our taker still wait for a good option (restart in our half, not a kick-off, age < PATIENCE)?"""
-    return base != "kick_off" and ball_x < PATIENT_X and age < min(PATIENCE, LATEST)
+    """Does our taker still wait for a good option (goal kick or free kick in our half, age < PATIENCE)?"""
+    return base in PATIENT_BASES and ball_x < PATIENT_X and age < min(PATIENCE, LATEST)
 
 
 def wait_cycles(base: str) -> int:
