@@ -884,8 +884,9 @@ def test_goalie_with_the_ball_at_his_feet_plays_it_away_at_once() -> None:
 
 def test_no_tackle_through_a_dribbler_in_our_area() -> None:
     """rcssserver calls a charge (half the time) when the dribbler stands between the tackler and the ball;
-    in our penalty area that is an indirect free kick in front of our goal (7 goals after 9 of them in 20
-    helios halves). There the defender does not tackle; at midfield the same tackle is taken."""
+    in our penalty area that is an indirect free kick in front of our goal (9 in 20 helios halves; helios
+    scored after 7 of its 10 indirect free kicks there). There the defender does not tackle; at midfield
+    the same tackle is taken."""
     for x0, tackles in ((-45.0, False), (-10.0, True)):
         a = agent(4)
         v = view(x=x0, y=0.0, body=0.0, ball=(x0 + 1.1, 0.0), opponents=(PlayerInfo(9, x0 + 0.4, 0.1),))

@@ -39,8 +39,9 @@ def tackle_worth_it(prob: float, opponent_controls: bool, we_reach_first: bool, 
 # rcssserver's charge rule (Referee::checkFoul): a tackle is a foul, detected with foul_detect_probability
 # (0.5), when an opponent who has the ball kickable and dashed stands between the tackler and the ball (nearer
 # than the ball, in the tackler->ball direction, within the two player sizes of its line) and faces within 90
-# degrees of that direction. 9 of our 47 fouls in 20 helios halves were in our penalty area: indirect free
-# kicks in our box, and helios scored within 150 cycles after 7 of them.
+# degrees of that direction. 9 of our 47 fouls in 20 helios halves were in our penalty area, each an
+# indirect free kick in our box; helios scored within 150 cycles after 7 of the 10 such free kicks (the
+# tenth came from a back pass).
 FOUL_SIZES = 0.6  # player_size of the opponent + the tackler's (0.3 each, the same for every type)
 FOUL_MARGIN = 0.3  # m added to it (positions are seen with noise)
 AREA_X = -52.5 + 16.5
