@@ -27,7 +27,7 @@ from team.tactics.field_value import field_value
 from team.tactics.offside import offside_applies
 from team.tactics.shoot import shot_success
 from team.tactics.snapshot import Action, Snapshot
-from team.tactics.tackle import danger_at
+from team.tactics.tackle import danger_at, in_our_area
 
 LOSS_WEIGHT = 0.6
 GOAL_GAIN = 2.0  # a goal is worth two units of the best possession (field value <= 1)
@@ -59,10 +59,6 @@ class Outcome(NamedTuple):
     who_recv: int
     who_opp: int
     t_opp: float
-
-
-def _in_our_area(x: float, y: float) -> bool:
-    return x < -HALF_L + 16.5 and -20.16 < y < 20.16
 
 
 def _loss(x: float, y: float) -> float:
@@ -125,7 +121,7 @@ def _eval_kick(ev: Evaluator, snap: Snapshot, c: Candidate, onside: list[Reacher
     loss = _loss(*ev.ball_at(bx, by, c.ux, c.uy, c.speed, t_opp if t_opp < NEVER else lim))
     best = None
     risk = KIND_RISK.get(c.kind, 0.0)
-    if _in_our_area(bx, by):
+    if in_our_area(bx, by, 0.0):
         risk += BOX_RISK
     for tk in takes:
         margin = (lim + 3 - tk if t_opp >= NEVER else t_opp - tk) - risk
@@ -188,7 +184,7 @@ def _evaluate_all(snap: Snapshot, intercept: InterceptFn | None,
     goal_kick = snap.play_mode.startswith("goal_kick")
     for c in generate(snap):
         o = _eval_shot(ev, snap, c) if c.kind == "shoot" else _eval_kick(ev, snap, c, onside)
-        if goal_kick and o.cycle < NEVER and _in_our_area(*o.at):
+        if goal_kick and o.cycle < NEVER and in_our_area(*o.at, 0.0):
             continue  # the ball must leave our penalty area before anyone touches it
         out.append((c, o))
     if allow_hold and set_piece_rules(snap.play_mode)[0]:
