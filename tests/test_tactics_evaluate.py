@@ -7,7 +7,7 @@ import itertools
 import math
 
 import pytest
-from hypothesis import given, settings
+from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
 from team.tactics import Snapshot
@@ -49,6 +49,8 @@ coord = st.floats(-40, 40, allow_nan=False)
 
 
 @settings(max_examples=300, deadline=None)
+# a ball that rolls exactly onto a player who cannot move yet (reach radius 0 at that cycle): reached
+@example(px=1.0, py=0.0, ang=0.0, v0=1.0, horizon=1, speed=1.0, radius=1.0, delay=2.0)
 @given(px=coord, py=coord, ang=st.floats(-180, 180), v0=st.floats(0.3, 3.0), horizon=st.integers(1, 40),
        speed=st.floats(0.5, 1.05), radius=st.floats(0.5, 2.5), delay=st.sampled_from([0.0, 0.5, 1.0, 2.0]))
 def test_first_reach_equals_brute_force(px, py, ang, v0, horizon, speed, radius, delay):

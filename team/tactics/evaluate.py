@@ -200,7 +200,7 @@ class Evaluator:
                 rr = sp * (t - delay) + rad
                 e = s - a
                 q = e * e + h2
-                if rr > 0.0 and q <= rr * rr:
+                if rr >= 0.0 and q <= rr * rr:
                     # fractional arrival: how much earlier than this cycle he would be at the ball
                     slack = (rr - math.sqrt(q)) / sp
                     found = t - (slack if slack < 1.0 else 1.0)
