@@ -14,7 +14,7 @@ from typing import Any, NamedTuple
 from team.skills import intercept as ic
 from team.tactics.mark import danger, mark_point
 from team.tactics.offside import cap_at_offside, offside_line_for_us
-from team.tactics.tackle import danger_at, foul_risk, in_our_area, tackle_probability, tackle_worth_it
+from team.tactics.tackle import tackle_decision
 
 MIN_CONF = 0.3  # teammates/opponents with a lower track confidence are ignored for the race
 REACH_HORIZON = 60  # cycles searched for teammates/opponents
@@ -202,15 +202,9 @@ def tackle_command(x: float, y: float, body: float, ball: tuple[float, float], o
     bx, by = ball
     if math.hypot(bx - x, by - y) > TACKLE_DIST:
         return None
-    p = tackle_probability(x, y, body, bx, by)
-    if p <= 0.0:
-        return None
-    theirs = min((math.hypot(bx - o.x, by - o.y) for o in opps if o.conf >= MIN_CONF), default=math.inf)
-    if not tackle_worth_it(p, theirs <= kickable + 0.2, we_first, danger_at(bx, by)):
-        return None
     near = [(o.x, o.y, getattr(o, "body", None)) for o in opps if o.conf >= MIN_CONF]
-    if in_our_area(x, y) and foul_risk(x, y, bx, by, near, kickable + 0.2):
-        return None  # a charge in our area is an indirect free kick in front of our goal
+    if not tackle_decision(x, y, body, bx, by, near, kickable, we_first)[0]:
+        return None
     want = math.degrees(math.atan2(-by, 52.5 - bx)) - body
     want = (want + 180.0) % 360.0 - 180.0
     want = max(-90.0, min(90.0, want))

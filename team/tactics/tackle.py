@@ -86,19 +86,32 @@ def danger_at(x: float, y: float) -> float:
     return max(0.0, min(1.0, 1.0 - (d - 10.0) / 40.0))
 
 
-def should_tackle(snap: Snapshot, kickable: float | None = None) -> tuple[bool, float]:
-    """(tackle now?, success probability) for the snapshot: an opponent has the ball within his kickable area
-    (or is nearer to it than we are) and tackle_worth_it agrees, with the danger of the ball's position."""
-    p = tackle_probability(snap.x, snap.y, snap.body, snap.ball_x, snap.ball_y)
+def tackle_decision(x: float, y: float, body: float, bx: float, by: float,
+                    opponents: Iterable[tuple[float, float, float | None]], kickable: float,
+                    we_first: bool) -> tuple[bool, float]:
+    """(tackle now?, success probability): an opponent controls the ball (within ``kickable`` + 0.2 m of it),
+    tackle_worth_it agrees at the ball's danger, and it is no possible charge from inside our penalty area.
+
+    ``opponents`` are (x, y, body or None). The one rule both tackle paths (the agent's and the Snapshot
+    API's) apply, on plain numbers."""
+    p = tackle_probability(x, y, body, bx, by)
     if p <= 0.0:
         return False, 0.0
+    opps = list(opponents)
+    theirs = min((math.hypot(bx - ox, by - oy) for ox, oy, _ in opps), default=math.inf)
+    if not tackle_worth_it(p, theirs <= kickable + 0.2, we_first, danger_at(bx, by)):
+        return False, p
+    if in_our_area(x, y) and foul_risk(x, y, bx, by, opps, kickable + 0.2):
+        return False, p  # a charge in our area is an indirect free kick in front of our goal
+    return True, p
+
+
+def should_tackle(snap: Snapshot, kickable: float | None = None) -> tuple[bool, float]:
+    """(tackle now?, success probability) for the snapshot (tackle_decision): we reach the ball first when it
+    is within our kickable area or we are more than a metre nearer to it than any opponent."""
     area = snap.me_params.kickable_area if kickable is None else kickable
     bx, by = snap.ball_x, snap.ball_y
     mine = math.hypot(bx - snap.x, by - snap.y)
-    theirs = min((math.hypot(bx - o.x, by - o.y) for o in snap.opponents), default=math.inf)
-    controls = theirs <= area + 0.2
-    we_first = mine <= area or (mine < theirs - 1.0)
-    if in_our_area(snap.x, snap.y) and foul_risk(snap.x, snap.y, bx, by,
-                                                 ((o.x, o.y, o.body) for o in snap.opponents), area + 0.2):
-        return False, p
-    return tackle_worth_it(p, controls, we_first, danger_at(bx, by)), p
+    opps = [(o.x, o.y, o.body) for o in snap.opponents]
+    theirs = min((math.hypot(bx - ox, by - oy) for ox, oy, _ in opps), default=math.inf)
+    return tackle_decision(snap.x, snap.y, snap.body, bx, by, opps, area, mine <= area or mine < theirs - 1.0)
