@@ -518,7 +518,8 @@ class TiredSubs:
     pt_max: int = 1
     allow_mult_default_type: bool = False
     done: set[int] = field(default_factory=set)
-    used: Counter[int] | None = None  # type -> uses: the types on the field at the first look, then the subs'
+    used: Counter[int] = field(default_factory=Counter)  # type -> uses: the field's types at the first look,
+    seeded: bool = False  # ... (once seeded) plus the substitutes'
     refused: int = 0  # refusals other than "in play_on" (no_subs_left, a type rule): give up after a few
     tried: tuple[int | None, str | None] | None = None  # (time, referee message) of the last attempt
 
@@ -531,8 +532,9 @@ class TiredSubs:
         due = tired_plan(state.time, state.mode, self.window, self.unums, self.done, left)
         if not due:
             return []
-        if self.used is None:
-            self.used = Counter(state.types.values())
+        if not self.seeded:
+            self.used.update(state.types.values())
+            self.seeded = True
         roles = [self.roles[u] for u in due if u in self.roles]
         types = substitute_types(self.player_types, roles, self.used, pt_max=self.pt_max,
                                  allow_mult_default_type=self.allow_mult_default_type)
@@ -557,7 +559,6 @@ class TiredSubs:
         for (u, t), r in zip(plan, link.state.replies[first:], strict=False):
             if r.ok:
                 self.done.add(u)
-                assert self.used is not None  # set by plan()
                 self.used[t] += 1
                 log.info("time %s: tired player %d substituted (type %d)", link.state.time, u, t)
             elif "playon" not in r.text:
