@@ -10,12 +10,12 @@ import math
 
 from team.body import DEFAULT_BODY, BodyParams, step_dash, turn_actual, turn_moment_for
 from team.geometry import RAD, normalize_angle
-from team.landmarks import GOAL_HALF_WIDTH
+from team.landmarks import GOAL_HALF_WIDTH, PENALTY_HALF_WIDTH, PENALTY_X
 
 GOAL_X = -52.5
 POST_Y = GOAL_HALF_WIDTH
-AREA_X = -52.5 + 16.5
-AREA_Y = 20.16
+AREA_X = -PENALTY_X
+AREA_Y = PENALTY_HALF_WIDTH
 CATCH_LEN = 1.2
 CATCH_HALF_W = 0.5
 CATCH_SAFETY = 0.04  # m kept inside the catch rectangle, near edge too (noise; a miss costs only the ban)

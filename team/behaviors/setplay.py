@@ -12,6 +12,8 @@ import math
 from collections.abc import Sequence
 from typing import Any
 
+from team.landmarks import PENALTY_HALF_WIDTH, PENALTY_X
+
 WAIT = {"kick_off": 5, "goal_kick": 15, "free_kick": 15, "kick_in": 15, "corner_kick": 15,
         "indirect_free_kick": 15}
 LATEST = 60  # cycles after the restart began: kick whatever the situation
@@ -77,8 +79,8 @@ def keep_clear(tx: float, ty: float, ball: tuple[float, float], base: str) -> tu
     """Target moved out of the 9.15 m circle around the ball (out of their area at their goal kick)."""
     bx, by = ball
     if base == "goal_kick":  # their goal kick: stay out of their penalty area
-        if tx > 52.5 - 16.5 - 1.0 and abs(ty) < 20.16 + 1.0:
-            tx = 52.5 - 16.5 - 1.5
+        if tx > PENALTY_X - 1.0 and abs(ty) < PENALTY_HALF_WIDTH + 1.0:
+            tx = PENALTY_X - 1.5
         return (tx, ty)
     dx, dy = tx - bx, ty - by
     d = math.hypot(dx, dy)

@@ -10,7 +10,7 @@ from typing import NamedTuple
 
 from team.body import top_speed
 from team.geometry import DEG, RAD
-from team.landmarks import GOAL_HALF_WIDTH
+from team.landmarks import GOAL_HALF_WIDTH, PENALTY_HALF_WIDTH, PENALTY_X
 from team.tactics.evaluate import HALF_L, HALF_W, MATE_DELAY
 from team.tactics.offside import offside_applies
 from team.tactics.snapshot import Snapshot
@@ -187,5 +187,5 @@ def generate(snap: Snapshot) -> list[Candidate]:
             _kick("clear", snap, bx + TOUCH_CLEAR_AHEAD, side * HALF_W, BALL_SPEED_MAX, accel, 0, out,
                   need_reach=False)
     if snap.play_mode.startswith("goal_kick"):  # the ball must leave our penalty area
-        out = [c for c in out if not (c.tx < -HALF_L + 16.5 and abs(c.ty) < 20.16)]
+        out = [c for c in out if not (c.tx < -PENALTY_X and abs(c.ty) < PENALTY_HALF_WIDTH)]
     return out

@@ -14,6 +14,7 @@ from collections.abc import Callable, Sequence
 from typing import NamedTuple
 
 from team.body import BodyParams, top_speed
+from team.landmarks import PENALTY_HALF_WIDTH, PENALTY_X
 from team.tactics.snapshot import PlayerInfo, Snapshot
 
 HALF_L = 52.5
@@ -99,7 +100,7 @@ def success_from_margin(margin: float, center: float = MARGIN_CENTER, scale: flo
 
 def in_their_area(x: float, y: float) -> bool:
     """True inside the opponents' penalty area (where their goalie may catch)."""
-    return x > HALF_L - 16.5 and -20.16 < y < 20.16
+    return x > PENALTY_X and -PENALTY_HALF_WIDTH < y < PENALTY_HALF_WIDTH
 
 
 def make_reacher(p: PlayerInfo, params: BodyParams, opponent: bool, opp_delay: float = OPP_DELAY) -> Reacher:

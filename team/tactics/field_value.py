@@ -5,12 +5,10 @@ from __future__ import annotations
 
 import math
 
-from team.landmarks import GOAL_HALF_WIDTH
+from team.landmarks import GOAL_HALF_WIDTH, PENALTY_HALF_WIDTH, PENALTY_X
 
 HALF_L = 52.5
 HALF_W = 34.0
-PENALTY_X = 52.5 - 16.5
-PENALTY_HALF_W = 20.16
 GOAL_POST_Y = GOAL_HALF_WIDTH
 # In their half the value rises faster (quadratically): with a linear rise a pass 15 m forward had to keep
 # the ball 1.34 times as often as a sideways one (now 1.47, x = 20 to 35) and the team passed sideways in
@@ -43,6 +41,6 @@ def field_value(x: float, y: float) -> float:
     ahead = x / HALF_L if x > 0.0 else 0.0
     v = 0.55 * fx + ATTACK_BONUS * ahead * ahead + 0.45 * math.exp(-dg / 18.0) * shot
     v -= 0.12 * (y / HALF_W) ** 2
-    if x < -PENALTY_X and -PENALTY_HALF_W < y < PENALTY_HALF_W:
+    if x < -PENALTY_X and -PENALTY_HALF_WIDTH < y < PENALTY_HALF_WIDTH:
         v -= 0.15
     return 0.0 if v < 0.0 else 1.0 if v > 1.0 else v

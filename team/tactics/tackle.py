@@ -6,6 +6,7 @@ import math
 from collections.abc import Iterable
 
 from team.geometry import to_local
+from team.landmarks import PENALTY_HALF_WIDTH, PENALTY_X
 from team.tactics.snapshot import Snapshot
 
 
@@ -44,8 +45,8 @@ def tackle_worth_it(prob: float, opponent_controls: bool, we_reach_first: bool, 
 # tenth came from a back pass).
 FOUL_SIZES = 0.6  # player_size of the opponent + the tackler's (0.3 each, the same for every type)
 FOUL_MARGIN = 0.3  # m added to it (positions are seen with noise)
-AREA_X = -52.5 + 16.5
-AREA_Y = 20.16
+AREA_X = -PENALTY_X
+AREA_Y = PENALTY_HALF_WIDTH
 AREA_MARGIN = 1.0  # m: a tackler this near our penalty area counts as in it (the free kick is placed there)
 
 
