@@ -1,0 +1,92 @@
+"""Attack report: each side's possession chains by where they began, how many reached the opponents' third.
+
+Usage: python scripts/attack_report.py DIR_OR_RCG [...] [--team DelaunayFC]
+Each argument is a match directory (one .rcg and one .rcl, as bench_play.py --log-dir writes them) or an .rcg
+with its .rcl beside it. The tables pool all matches, one for our team and one for its opponents; the last
+line gives the chains a match (a half in bench_play.py) that got past x = 17.5 and x = 30: a cheaper proxy
+for attacking play than goals (team/replay/possession.py).
+"""
+
+from __future__ import annotations
+
+import argparse
+import logging
+import sys
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT))
+
+from team.replay import outcomes as oc  # noqa: E402
+from team.replay import possession as ps  # noqa: E402
+from team.replay.rcg import LogError  # noqa: E402
+
+
+def match_files(arg: str) -> tuple[Path, Path]:
+    """(rcg, rcl) of one argument: a directory holding one of each, or an .rcg with its .rcl beside it."""
+    p = Path(arg)
+    if p.is_dir():
+        return oc.one_file(p, ("*.rcg", "*.rcg.gz"), ".rcg"), oc.one_file(p, ("*.rcl", "*.rcl.gz"), ".rcl")
+    if not p.is_file():
+        raise ValueError(f"{p}: no such file or directory")
+    stem = p.name[:-7] if p.name.endswith(".rcg.gz") else p.stem
+    for rcl in (p.with_name(stem + ".rcl"), p.with_name(stem + ".rcl.gz")):
+        if rcl.is_file():
+            return p, rcl
+    raise ValueError(f"{p}: no {stem}.rcl beside it (the touches come from the rcl)")
+
+
+def match_chains(rcg: Path, rcl: Path, team: str) -> tuple[list[ps.Chain], list[ps.Chain]]:
+    """(our chains, the opponents' chains) of one match."""
+    frames, left, right = oc.read_frames(rcg)
+    if team not in (left, right):
+        raise ValueError(f"{rcg}: team {team!r} is not in this game (left {left!r}, right {right!r})")
+    other = right if team == left else left
+    sides = {n: s for n, s in ((left, "l"), (right, "r")) if n is not None}
+    touches = oc.find_touches(oc.read_contacts(rcl), frames, sides)
+    ours = ps.chains(touches, frames, team, sides[team])
+    theirs = ps.chains(touches, frames, other, sides[other]) if other is not None else []
+    return ours, theirs
+
+
+def table(title: str, cs: list[ps.Chain], halves: int) -> str:
+    """The per-zone lines of one side."""
+    head = f"{title}: {len(cs)} chains"
+    lines = [head, f"  {'started in':12s} {'n':>5s} {'touches':>8s} {'gain m':>7s} "
+             f"{'> x 17.5':>9s} {'> x 30':>7s} {'lost at x':>10s}"]
+    for r in ps.by_zone(cs):
+        lost = "-" if r.lost_x is None else f"{r.lost_x:.1f}"
+        lines.append(f"  {r.zone:12s} {r.n:5d} {r.touches:8.1f} {r.gain:7.1f} {r.reach[0]:9.2f} "
+                     f"{r.reach[1]:7.2f} {lost:>10s}")
+    deep = [sum(c.max_x > x for c in cs) / max(halves, 1) for x in ps.REACH_X]
+    lines.append(f"  per match: {deep[0]:.1f} chains past x = 17.5, {deep[1]:.1f} past x = 30")
+    return "\n".join(lines)
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Parse the arguments, read every match, print both sides' tables; 2 on bad input."""
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("matches", nargs="+", metavar="DIR_OR_RCG", help="match directory or .rcg file")
+    ap.add_argument("--team", default="DelaunayFC", help="our team name (default DelaunayFC)")
+    args = ap.parse_args(argv)
+    logging.basicConfig(level=logging.WARNING, format="%(levelname)s %(name)s: %(message)s")
+    ours: list[ps.Chain] = []
+    theirs: list[ps.Chain] = []
+    try:
+        for i, m in enumerate(args.matches, 1):
+            print(f"reading {i}/{len(args.matches)}: {m}", file=sys.stderr)
+            a, b = match_chains(*match_files(m), args.team)
+            ours += a
+            theirs += b
+    except (ValueError, OSError, LogError) as exc:
+        print(f"attack_report: error: {exc}", file=sys.stderr)
+        return 2
+    n = len(args.matches)
+    print(f"{n} match{'es' if n != 1 else ''}")
+    print(table(args.team, ours, n))
+    print(table("opponents", theirs, n))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
