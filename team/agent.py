@@ -938,6 +938,10 @@ class Agent:
             if base not in ("goal_kick", "kick_in", "corner_kick") or not ours:
                 tx, ty = nb.offside_cap(tx, ty, v.opponents, bp[0])
         tx, ty = clamp(tx, -52.0, 52.0), clamp(ty, -33.5, 33.5)
+        if kind in ("setplay", "pause") and not ours and base != "goal_kick":
+            wx, wy = sp.around_ball(v.x, v.y, tx, ty, ball)
+            if (wx, wy) != (tx, ty):
+                return self._go_or_face(v, wx, wy, ball, "around")
         return self._go_or_face(v, tx, ty, ball, tag)
 
 

@@ -10,7 +10,7 @@ import re
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import assume, example, given, settings
 from hypothesis import strategies as st
 
 from team.agent import Agent, View
@@ -943,3 +943,53 @@ def test_patience_only_for_goal_kicks_and_free_kicks_in_our_half() -> None:
     assert not sp.patient("free_kick", 10.0, 20)  # their half
     assert not sp.patient("kick_in", -20.0, 20) and not sp.patient("kick_off", -0.1, 20)
     assert not sp.patient("goal_kick", -47.0, sp.PATIENCE)
+
+
+# ---- their set plays: keep out of the cleared circle, and walk round it -----------------------------------
+
+
+@settings(max_examples=200, deadline=None)
+@given(bx=st.floats(-52.5, 52.5), by=st.floats(-34.0, 34.0), tx=st.floats(-52.0, 52.0),
+       ty=st.floats(-33.5, 33.5))
+@example(bx=-48.1, by=-34.0, tx=-50.0, ty=-33.0)  # by our corner flag: pushed out over the goal line before
+def test_their_set_play_target_is_outside_the_circle_and_on_the_pitch(bx, by, tx, ty) -> None:
+    """keep_clear: at least CLEARANCE from the ball (the server clears 9.15 m) and within the lines, also in a
+    corner, where the circle leaves the pitch (clamping the circle's point back in put it inside again)."""
+    x, y = sp.keep_clear(tx, ty, (bx, by), "kick_in")
+    assert math.hypot(x - bx, y - by) >= sp.CLEARANCE - 1e-9
+    assert abs(x) <= 52.0 + 1e-9 and abs(y) <= 33.5 + 1e-9
+
+
+@settings(max_examples=150, deadline=None)
+@given(bx=st.floats(-52.5, 52.5), by=st.sampled_from([-34.0, 34.0]), ang=st.floats(-180.0, 180.0),
+       r=st.floats(9.6, 25.0), tx=st.floats(-52.0, 52.0), ty=st.floats(-33.5, 33.5))
+def test_walking_round_the_circle_reaches_the_target(bx, by, ang, r, tx, ty) -> None:
+    """Walking 1 m a cycle towards around_ball's point (a kick-in: ball on a touchline), a player who starts
+    outside the circle (within the server's 5 m beyond the lines) reaches keep_clear's target within 150
+    cycles without ever coming within 9.15 m of the ball (where the server pushes him back out)."""
+    x, y = bx + r * math.cos(math.radians(ang)), by + r * math.sin(math.radians(ang))
+    assume(abs(x) <= 57.0 and abs(y) <= 38.5)
+    ball = (bx, by)
+    t = sp.keep_clear(tx, ty, ball, "kick_in")
+    for _ in range(150):
+        w = sp.around_ball(x, y, t[0], t[1], ball)
+        d = math.hypot(w[0] - x, w[1] - y)
+        if d < 1e-9:
+            break
+        k = min(1.0, d) / d
+        x, y = x + k * (w[0] - x), y + k * (w[1] - y)
+        assert math.hypot(x - bx, y - by) > 9.15
+    assert math.hypot(t[0] - x, t[1] - y) < 1e-6
+
+
+def test_pushed_out_behind_our_goal_line_the_back_walks_round_their_kick_in() -> None:
+    """Session 9: at helios' kick-in by our corner the server pushed our full back to (-57.5, -35.4), 9.5 m
+    from the ball; heading straight for his spot through the circle he was pushed back for 80 cycles.
+    Now he heads round it: up behind our goal line first (his next point is farther than 9.15 m from the
+    ball and nearer the pitch)."""
+    a = agent(4)
+    ball = (-48.1, -34.0)
+    a.decide_view(view(play_mode="kick_in_r", x=-57.5, y=-35.4, body=45.0, ball=ball, time=1400))
+    assert a.last_action == "around"
+    wx, wy = a.last_target
+    assert math.hypot(wx - ball[0], wy - ball[1]) > 9.15 and wy > -35.4

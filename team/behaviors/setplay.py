@@ -19,6 +19,11 @@ WAIT = {"kick_off": 5, "goal_kick": 15, "free_kick": 15, "kick_in": 15, "corner_
 LATEST = 60  # cycles after the restart began: kick whatever the situation
 BACKUP_AGE = 40  # cycles after which the nearest field player takes a restart the designated taker left
 CLEARANCE = 9.15 + 0.85  # m from the ball at their set plays (the server pushes to 9.15)
+SERVER_CLEARANCE = 9.15 + 0.3  # m: a way passing nearer the ball than this goes round it
+DETOUR = 30.0  # deg round the circle per waypoint ...
+DETOUR_RADIUS = CLEARANCE + 0.5  # ... on this circle (the chords between waypoints stay outside 9.15 m)
+PITCH_X, PITCH_Y = 52.0, 33.5  # targets stay this far inside the lines
+OUTSIDE = 5.0  # m beyond those a detour point may lie (the server keeps players within ~5.5 m of the lines)
 TAKER_TIE = 0.5  # m: teammates this much nearer than us take it
 
 
@@ -88,6 +93,39 @@ def keep_clear(tx: float, ty: float, ball: tuple[float, float], base: str) -> tu
         return (tx, ty)
     if d < 1e-6:
         dx, dy, d = -1.0, 0.0, 1.0
-    # push towards our own goal side of the ball so that we block the way to goal
+    # push towards our own goal side of the ball so that we block the way to goal; near a corner the circle
+    # leaves the pitch: the nearest bearing whose point on it lies inside (clamping it back into the pitch put
+    # the target inside the circle again, and the server kept pushing our player out behind our goal line)
+    want = math.atan2(dy, dx)
+    for k in range(19):
+        for a in ((want + math.radians(10.0 * k)), (want - math.radians(10.0 * k))):
+            nx, ny = bx + math.cos(a) * CLEARANCE, by + math.sin(a) * CLEARANCE
+            if abs(nx) <= PITCH_X and abs(ny) <= PITCH_Y:
+                return (nx, ny)
     nx, ny = bx + dx / d * CLEARANCE, by + dy / d * CLEARANCE
-    return (max(-52.0, min(52.0, nx)), max(-33.5, min(33.5, ny)))
+    return (max(-PITCH_X, min(PITCH_X, nx)), max(-PITCH_Y, min(PITCH_Y, ny)))
+
+
+def around_ball(x: float, y: float, tx: float, ty: float, ball: tuple[float, float]) -> tuple[float, float]:
+    """Where to head for (tx, ty) at their set play: the target itself, or, when the straight way crosses the
+    circle the server clears around the ball, a point on its edge DETOUR degrees further round towards the
+    target (a player who ran through it was pushed back out each cycle: 80 cycles behind our goal line)."""
+    bx, by = ball
+    ex, ey = tx - x, ty - y
+    e2 = ex * ex + ey * ey
+    u = 0.0 if e2 < 1e-9 else max(0.0, min(1.0, ((bx - x) * ex + (by - y) * ey) / e2))
+    if math.hypot(x + u * ex - bx, y + u * ey - by) >= SERVER_CLEARANCE:
+        return (tx, ty)
+    a_me = math.atan2(y - by, x - bx)
+    turn = (math.atan2(ty - by, tx - bx) - a_me + math.pi) % (2.0 * math.pi) - math.pi
+    best = (math.inf, tx, ty)
+    for s in ((1.0, -1.0) if turn >= 0.0 else (-1.0, 1.0)):  # the shorter way unless it leaves the field
+        step = min(DETOUR, abs(math.degrees(turn))) if s * turn > 0.0 else DETOUR
+        a = a_me + s * math.radians(step)
+        wx, wy = bx + math.cos(a) * DETOUR_RADIUS, by + math.sin(a) * DETOUR_RADIUS
+        excess = max(0.0, abs(wx) - PITCH_X - OUTSIDE) + max(0.0, abs(wy) - PITCH_Y - OUTSIDE)
+        if excess < best[0] - 1e-9:
+            best = (excess, wx, wy)
+    _, wx, wy = best
+    lim_x, lim_y = PITCH_X + OUTSIDE, PITCH_Y + OUTSIDE
+    return (max(-lim_x, min(lim_x, wx)), max(-lim_y, min(lim_y, wy)))
