@@ -33,6 +33,12 @@ LOSS_WEIGHT = 0.6
 GOAL_GAIN = 2.0  # a goal is worth two units of the best possession (field value <= 1)
 DRIBBLE_FACTOR = 0.95  # a dribble gains less than the same point reached by a pass (slower, riskier later)
 HOLD_FACTOR = 0.9
+# A pass or through pass that takes the ball back (more than BACK_MIN m) outside our third gains less: the
+# opponents close in and mark meanwhile (helios halves, session 8: our kept passes in midfield went back
+# 1.9-3.8 m on average and only 7 % of our possessions that started at x = 0..17.5 ever reached x = 17.5)
+BACK_FACTOR = 0.85
+BACK_MIN = 2.0
+BACK_FROM_X = -17.5
 HOLD_CYCLES = 2.0  # cycles we need with the ball at our feet before it is safe (turn + kick)
 OPP_LOOKAHEAD = 4  # cycles after the receiver's take that still matter for the margin
 CLEAR_HORIZON = 30
@@ -123,11 +129,13 @@ def _eval_kick(ev: Evaluator, snap: Snapshot, c: Candidate, onside: list[Reacher
     risk = KIND_RISK.get(c.kind, 0.0)
     if in_our_area(bx, by, 0.0):
         risk += BOX_RISK
+    back = c.kind != "dribble" and bx > BACK_FROM_X
     for tk in takes:
         margin = (lim + 3 - tk if t_opp >= NEVER else t_opp - tk) - risk
         pk = ev.success(margin) * conf
         at = ev.ball_at(bx, by, c.ux, c.uy, c.speed, tk)
-        sk = pk * field_value(at[0], at[1]) * factor + (1.0 - pk) * loss
+        f = factor * BACK_FACTOR if back and at[0] < bx - BACK_MIN else factor
+        sk = pk * field_value(at[0], at[1]) * f + (1.0 - pk) * loss
         if best is None or sk > best.score:
             best = Outcome(pk, sk, at, tk, who_recv, who_opp, t_opp)
     assert best is not None
