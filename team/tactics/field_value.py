@@ -29,13 +29,19 @@ def field_value(x: float, y: float) -> float:
     """Value of owning the ball at (x, y) (our frame): 0 off the pitch, rising towards (52.5, 0)."""
     if x < -HALF_L or x > HALF_L or y < -HALF_W or y > HALF_W:
         return 0.0
-    fx = (x + HALF_L) / (2.0 * HALF_L)
     dg = math.hypot(HALF_L - x, y)
     # near their goal what counts is the goal mouth one can shoot at: by their goal line out wide it is a
     # sliver, and a dribbler valued it like the penalty spot, ran into the corner and lost the ball there
     # (full effect within 20 m of the goal, none beyond 40 m, where the term hardly counts anyway)
     mouth = goal_angle(x, y)
-    shot = 0.4 + 0.6 * (mouth / REF_ANGLE if mouth < REF_ANGLE else 1.0)
+    q = mouth / REF_ANGLE if mouth < REF_ANGLE else 1.0
+    shot = 0.4 + 0.6 * q
+    # ... and depth beyond their penalty area's line counts only as far as that mouth is open: our wingers
+    # dribbled along the touchline to their byline (x 51, |y| 16-20: 0.84, above (40, 10) at 0.76) and held
+    # the ball there, with no shot and no cross (helios halves, session 8)
+    if x > PENALTY_X:
+        x = PENALTY_X + (x - PENALTY_X) * q
+    fx = (x + HALF_L) / (2.0 * HALF_L)
     w = (40.0 - dg) / 20.0
     shot = 1.0 - (1.0 - shot) * (0.0 if w < 0.0 else 1.0 if w > 1.0 else w)
     ahead = x / HALF_L if x > 0.0 else 0.0
