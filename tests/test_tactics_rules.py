@@ -184,6 +184,17 @@ def test_the_value_rises_faster_in_their_half() -> None:
     assert field_value(35.0, 0.0) >= 1.45 * field_value(20.0, 0.0)
 
 
+def test_depth_out_wide_counts_only_with_an_open_goal_mouth() -> None:
+    """Beyond their box line out wide, running on towards the byline gains (almost) nothing and cutting inside
+    gains more (our wingers ran to x 51, |y| 16-20, valued above (40, 10), and held the ball there)."""
+    for y in (16.0, 20.0, 25.0):
+        assert field_value(51.0, y) - field_value(36.0, y) < 0.06
+    inside, deeper = field_value(42.0, 12.0), field_value(48.0, 20.0)
+    assert inside > deeper + 0.05
+    assert field_value(51.0, 16.0) < field_value(40.0, 10.0) - 0.05
+    assert field_value(49.0, -16.0) < field_value(41.5, -8.0)
+
+
 # ---- foul risk: rcssserver's charge rule (Referee::checkFoul) ---------------------------------------------
 
 
