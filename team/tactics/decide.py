@@ -10,6 +10,7 @@ from __future__ import annotations
 import math
 from typing import NamedTuple
 
+from team.body import top_speed
 from team.geometry import RAD
 from team.tactics.candidates import Candidate, generate, set_piece_rules
 from team.tactics.evaluate import (
@@ -26,7 +27,7 @@ from team.tactics.evaluate import (
 from team.tactics.field_value import field_value
 from team.tactics.offside import offside_applies
 from team.tactics.shoot import shot_success
-from team.tactics.snapshot import Action, Snapshot
+from team.tactics.snapshot import Action, PlayerInfo, Snapshot
 from team.tactics.tackle import danger_at, in_our_area
 
 LOSS_WEIGHT = 0.6
@@ -53,6 +54,15 @@ KIND_RISK = {"pass": 1.0, "through": 2.5, "dribble": 2.25, "clear": 2.0}
 # from there (nine helios halves of session 4), 31 of the 72 that stayed in play went to helios, whose
 # first touch was (median) at x = -33, in front of our box; a third of helios' goals came within 25 cycles.
 BOX_RISK = 2.0
+# One step of lookahead: the best few passes, through passes and dribbles are re-valued by what the player who
+# takes the ball can do next (his own best kick, found with the same evaluation from the take point, the
+# opponents having closed in meanwhile); a pass to a player with an open way forward beats one to a player
+# who can only hold. Without it our kept passes in midfield went back 1.9-3.8 m on average (session 8).
+LOOKAHEAD = 4
+LOOK_DISCOUNT = 0.9  # the next action's score counts this much (it is one more kick away)
+LOOK_CLOSE = 0.6  # share of their way to the take point the opponents are assumed to have run by then
+LOOK_MIN_P = 0.3  # first actions less likely than this to keep the ball are not looked beyond
+LOOK_KINDS = ("pass", "through", "dribble")
 
 
 class Outcome(NamedTuple):
@@ -65,6 +75,7 @@ class Outcome(NamedTuple):
     who_recv: int
     who_opp: int
     t_opp: float
+    gain: float = 0.0  # the success branch's value (field value at the take point, factors applied)
 
 
 def _loss(x: float, y: float) -> float:
@@ -135,9 +146,10 @@ def _eval_kick(ev: Evaluator, snap: Snapshot, c: Candidate, onside: list[Reacher
         pk = ev.success(margin) * conf
         at = ev.ball_at(bx, by, c.ux, c.uy, c.speed, tk)
         f = factor * BACK_FACTOR if back and at[0] < bx - BACK_MIN else factor
-        sk = pk * field_value(at[0], at[1]) * f + (1.0 - pk) * loss
+        gk = field_value(at[0], at[1]) * f
+        sk = pk * gk + (1.0 - pk) * loss
         if best is None or sk > best.score:
-            best = Outcome(pk, sk, at, tk, who_recv, who_opp, t_opp)
+            best = Outcome(pk, sk, at, tk, who_recv, who_opp, t_opp, gk)
     assert best is not None
     return best
 
@@ -182,8 +194,51 @@ def _action(snap: Snapshot, c: Candidate | None, o: Outcome) -> Action:
                   _reason(c.kind, o), o.at, o.cycle)
 
 
+def _next_snapshot(snap: Snapshot, c: Candidate, o: Outcome) -> Snapshot:
+    """The situation when the ball has been taken at o.at: the taker there facing their goal with the ball
+    half a metre ahead, the kicker where he is, each opponent LOOK_CLOSE of his way nearer the take point."""
+    ax, ay = o.at
+    if c.kind == "dribble":
+        unum, ptype, mates = snap.unum, snap.ptype, snap.teammates
+    else:
+        r = snap.teammates[c.mate]
+        me = PlayerInfo(snap.unum, snap.x, snap.y, 1.0, ptype=snap.ptype)
+        mates = (*snap.teammates[:c.mate], *snap.teammates[c.mate + 1:], me)
+        unum, ptype = r.unum, (r.ptype if r.ptype >= 0 else 0)
+    t = 0.0 if o.cycle >= NEVER else o.cycle
+    opps = []
+    for q in snap.opponents:
+        dx, dy = ax - q.x, ay - q.y
+        d = math.hypot(dx, dy)
+        step = min(max(0.0, d - 1.5), top_speed(snap.params_of(q.ptype)) * t * LOOK_CLOSE)
+        k = step / d if d > 1e-9 else 0.0
+        opps.append(PlayerInfo(q.unum, q.x + k * dx, q.y + k * dy, q.conf, body=q.body, goalie=q.goalie,
+                               ptype=q.ptype))
+    gx, gy = HALF_L - ax, -ay
+    g = math.hypot(gx, gy) or 1.0
+    return Snapshot(x=ax, y=ay, ball_x=ax + 0.5 * gx / g, ball_y=ay + 0.5 * gy / g,
+                    body=math.atan2(gy, gx) * RAD, teammates=mates, opponents=tuple(opps),
+                    play_mode=snap.play_mode, unum=unum, ptype=ptype, types=snap.types)
+
+
+def _look_ahead(snap: Snapshot, out: list[tuple[Candidate | None, Outcome]]) -> None:
+    """Re-value the LOOKAHEAD best passes/through passes/dribbles in `out` (in place) by the taker's next
+    action: success * max(gain, LOOK_DISCOUNT * next score) + the unchanged loss branch."""
+    if snap.play_mode != "play_on":
+        return
+    firsts = [(i, c, o) for i, (c, o) in enumerate(out)
+              if c is not None and c.kind in LOOK_KINDS and o.success >= LOOK_MIN_P and o.cycle < NEVER]
+    firsts.sort(key=lambda ico: -ico[2].score)
+    for i, c, o in firsts[:LOOKAHEAD]:
+        nxt = _evaluate_all(_next_snapshot(snap, c, o), None, allow_hold=False, look=False)
+        best = max((o2.score for _, o2 in nxt), default=0.0)
+        better = LOOK_DISCOUNT * best - o.gain
+        if better > 0.0:
+            out[i] = (c, o._replace(score=o.score + o.success * better))
+
+
 def _evaluate_all(snap: Snapshot, intercept: InterceptFn | None,
-                  allow_hold: bool = True) -> list[tuple[Candidate | None, Outcome]]:
+                  allow_hold: bool = True, look: bool = True) -> list[tuple[Candidate | None, Outcome]]:
     ev = Evaluator(snap, intercept)
     line = snap.offside_line if snap.offside_line is not None else HALF_L
     check = offside_applies(snap.play_mode)
@@ -195,6 +250,8 @@ def _evaluate_all(snap: Snapshot, intercept: InterceptFn | None,
         if goal_kick and o.cycle < NEVER and in_our_area(*o.at, 0.0):
             continue  # the ball must leave our penalty area before anyone touches it
         out.append((c, o))
+    if look and LOOKAHEAD > 0:
+        _look_ahead(snap, out)
     if allow_hold and set_piece_rules(snap.play_mode)[0]:
         out.append((None, _eval_hold(ev, snap)))
     return out
