@@ -858,7 +858,7 @@ def test_forwards_wait_on_the_offside_line_when_we_have_the_ball() -> None:
     assert theirs.last_action != "line"
 
 
-def test_goalie_with_the_ball_at_his_feet_plays_it_away_at_once() -> None:
+def test_goalie_with_the_ball_at_his_feet_plays_it_away_at_once(monkeypatch: pytest.MonkeyPatch) -> None:
     """A back pass he may not catch, at his feet in our box with an opponent 8 m away: the goalie kicks it
     away (a pass or a clear: the ball leaves at >= 1 m/cycle by the doc §5.3 kick model), while a field
     player in the same spot may hold or dribble. The goalie's holds and dribbles there came before 9 goals
@@ -875,6 +875,8 @@ def test_goalie_with_the_ball_at_his_feet_plays_it_away_at_once() -> None:
         vx, vy = kick_result(-48.0, 2.0, body, -47.5, 2.3, args[0], args[1])
         assert math.hypot(vx, vy) >= 1.0, (body, args)
     kinds = set()
+    from team.tactics import decide as dm
+    monkeypatch.setattr(dm, "LOOKAHEAD", 0)  # (with the lookahead a field player passes here too)
     for body in (0.0, 90.0, 180.0, -60.0):
         b = agent(4)
         b.decide_view(view(x=-48.0, y=2.0, body=body, ball=(-47.5, 2.3), teammates=team, opponents=opps))

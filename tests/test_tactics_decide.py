@@ -271,3 +271,29 @@ def test_kicks_from_our_box_carry_extra_risk_and_may_go_out_over_the_touchline()
     assert any(c.kind == "clear" and c.ty >= HALF_W for c in generate(snap))
     snap = Snapshot(x=-45.5, y=-10.0, ball_x=-45.0, ball_y=-10.0, body=0.0)
     assert any(c.kind == "clear" and c.ty <= -HALF_W for c in generate(snap))
+
+
+def test_lookahead_prefers_the_receiver_with_a_way_forward(monkeypatch: pytest.MonkeyPatch) -> None:
+    """Teammate 6, free 12 m to one side, has an open pass to a free forward (11) 22 m ahead of him, which an
+    opponent in the lane denies to the ball holder; teammate 8 on the other side faces three opponents.
+    The lookahead raises the pass to 6 (by his next pass), leaves the pass to 8 as it was, and never scores
+    an action below its first-step value."""
+    from team.tactics import decide as dm
+
+    mates = [(6, 0.0, 12.0), (8, 0.0, -12.0), (11, 22.0, 14.0)]
+    opps = [PlayerInfo(1, 50.0, 0.0, goalie=True), (2, 5.0, -12.0), (3, 4.0, -16.0), (4, 4.0, -8.0),
+            (5, 12.0, 6.0), (9, 30.0, 0.0), (10, 36.0, 12.0)]
+    s = Snapshot(x=-0.5, y=0.0, ball_x=0.0, ball_y=0.0, body=0.0, unum=7, teammates=mates, opponents=opps)
+
+    def best_pass(acts: list[Action], unum: int) -> float:
+        return max(a.score for a in acts if a.kind == "pass" and a.receiver == unum)
+
+    looked = rank_actions(s)
+    monkeypatch.setattr(dm, "LOOKAHEAD", 0)
+    plain = rank_actions(s)
+    assert not any(a.kind == "pass" and a.receiver == 11 and a.success > 0.5 for a in plain)  # lane closed
+    assert best_pass(looked, 6) > best_pass(plain, 6) + 0.03
+    assert best_pass(looked, 8) == pytest.approx(best_pass(plain, 8))
+    assert looked[0].kind == "pass" and looked[0].receiver == 6
+    by_key = {(a.kind, a.receiver, a.target): a.score for a in plain}
+    assert all(a.score >= by_key[(a.kind, a.receiver, a.target)] - 1e-12 for a in looked)
