@@ -297,3 +297,28 @@ def test_lookahead_prefers_the_receiver_with_a_way_forward(monkeypatch: pytest.M
     assert looked[0].kind == "pass" and looked[0].receiver == 6
     by_key = {(a.kind, a.receiver, a.target): a.score for a in plain}
     assert all(a.score >= by_key[(a.kind, a.receiver, a.target)] - 1e-12 for a in looked)
+
+
+@pytest.mark.parametrize("bx", [20.0, -30.0])
+def test_passes_back_outside_our_third_gain_less(bx: float, monkeypatch: pytest.MonkeyPatch) -> None:
+    """A pass that goes back more than BACK_MIN m scores BACK_FACTOR times what it scores without the rule
+    when made outside our third (in their half its loss branch is 0: danger_at is 0 there), and the same
+    with or without it from our third; forward passes are never changed."""
+    from team.tactics import decide as dm
+
+    monkeypatch.setattr(dm, "LOOKAHEAD", 0, raising=False)  # the first step's value alone
+    s = Snapshot(x=bx - 0.5, y=0.0, ball_x=bx, ball_y=0.0, body=0.0, unum=7,
+                 teammates=[(6, bx - 10.0, 6.0), (9, bx + 10.0, -6.0)], opponents=[(9, bx + 30.0, 25.0)])
+
+    def passes() -> dict[tuple[int, tuple[float, float]], Action]:
+        return {(a.receiver, a.target): a for a in rank_actions(s) if a.kind == "pass"}
+
+    with_rule = passes()
+    monkeypatch.setattr(dm, "BACK_FACTOR", 1.0)
+    plain = passes()
+    assert with_rule.keys() == plain.keys() and any(r == 6 for r, _ in plain)
+    for key, a in plain.items():
+        back = a.receive_at[0] < bx - dm.BACK_MIN and bx > dm.BACK_FROM_X
+        want = a.score * (0.85 if back else 1.0)  # BACK_FACTOR as a literal: the rule's number
+        assert with_rule[key].score == pytest.approx(want, rel=1e-9), (key, back)
+    assert any(a.receive_at[0] < bx - dm.BACK_MIN for a in plain.values())  # a back pass was judged
