@@ -2,8 +2,9 @@
 ball went while it was theirs, and where the other side took it.
 
 The attack's cheap proxy: goals are too rare to compare variants (0-0.2 a half against helios), but how many
-of a side's possessions reach the opponents' third shows within a few halves (session 9: 7 % of ours that
-started at x = 0..17.5 got past x = 17.5). Coordinates are in the side's own frame (it attacks +x).
+of a side's possessions reach the opponents' third shows within a few halves (session 8's code against
+helios: 7 % of ours that began at x = 0..17.5 got past x = 17.5). Coordinates are in the side's own frame
+(it attacks +x).
 """
 
 from __future__ import annotations
