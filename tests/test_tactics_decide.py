@@ -306,7 +306,7 @@ def test_passes_back_outside_our_third_gain_less(bx: float, monkeypatch: pytest.
     with or without it from our third; forward passes are never changed."""
     from team.tactics import decide as dm
 
-    monkeypatch.setattr(dm, "LOOKAHEAD", 0, raising=False)  # the first step's value alone
+    monkeypatch.setattr(dm, "LOOKAHEAD", 0)  # the first step's value alone
     s = Snapshot(x=bx - 0.5, y=0.0, ball_x=bx, ball_y=0.0, body=0.0, unum=7,
                  teammates=[(6, bx - 10.0, 6.0), (9, bx + 10.0, -6.0)], opponents=[(9, bx + 30.0, 25.0)])
 
