@@ -76,6 +76,9 @@ MAX_TOLERANCE = 2.5  # m: arrive radius far from the ball (no dithering around a
 TOLERANCE_DIST = 12.0  # m of ball distance per extra metre of arrive radius (formation moves)
 URGENT_GAP = 2.5  # m: near the ball, a formation move farther than this is a run (full power)
 KICK_PRED_CYCLES = 10  # cycles our own kick's prediction replaces an unseen ball
+# a field player leaves a ball our goalie may catch to him at most this many cycles in a row (the goalie's
+# picture of who kicked last may differ from his: then nobody would play it)
+LEAVE_MAX = 2
 HOLD_MAX = 3  # after this many holds in a row the ball must be played (holding on gives pressers time)
 DRIBBLE_FOLLOW = 2  # cycles after a dribble kick spent running after the ball, not kicking it
 FOLLOW_AHEAD = 2  # ... towards where it will be this many cycles later
@@ -354,7 +357,8 @@ class Agent:
         self._watch: tuple[float, float] | None = None  # this cycle's marked opponent (the neck looks too)
         self._kick_pred_age = 0
         self._tackle_time = -10  # game time of our last tackle (announced next cycle if it moved the ball)
-        self._own_kick_time = -10  # game time of the goalie's last kick (his back-pass state)
+        self._own_kick_time = -10  # game time of our last kick (the back-pass state)
+        self._left_to_goalie = 0  # cycles in a row this field player has left the ball to our goalie
         self._cycle = 0
         self.last_action = ""  # short tag of the last decision (logs and tests)
         self.last_target = (0.0, 0.0)  # where the last positioning decision went
@@ -478,6 +482,10 @@ class Agent:
         else:
             self._mode_age += 1
         kind, ours = mode_kind(v.play_mode, v.side)
+        # everyone keeps the back-pass state before deciding: the goalie to refuse back passes, field players
+        # to leave him the balls he may catch (gk.leave_to_goalie); last cycle's kicks are known by now
+        jump = self._ball_jump(v)
+        self._track_kicks(v, jump)
         if kind == "move":
             body_cmd, body_after = self._kick_off_position(v, bool(ours), ball)
         elif kind == "over":
@@ -489,9 +497,7 @@ class Agent:
             self._moves_pending = 0
             body_cmd = self._play(v, ball)
             body_after = self._body_after(v, body_cmd)
-        jump = self._ball_jump(v)
-        if self.goalie:
-            self._track_kicks(v, body_cmd, jump)
+        self._track_own_kick(v, body_cmd)
         if body_cmd.startswith("(kick ") and v.ball is not None:
             self._kick_pred = wb.kick_effect(v.x, v.y, v.body, v.ball, v.ball_vel, body_cmd, self._p)
             self._kick_pred_age = 0
@@ -608,9 +614,9 @@ class Agent:
             return None
         return prev
 
-    def _track_kicks(self, v: View, body_cmd: str, jump: tuple[float, float] | None) -> None:
-        """Keep the back-pass state of the server (team.world.last_kick): teammates' announced kicks, jumps of
-        the ball velocity next to an opponent, and our own kicks (sent with the ball kickable)."""
+    def _track_kicks(self, v: View, jump: tuple[float, float] | None) -> None:
+        """Keep the back-pass state of the server (team.world.last_kick): teammates' announced kicks and jumps
+        of the ball velocity next to an opponent (our own kicks: _track_own_kick)."""
         if v.mate_kick_time > self._mate_kick_seen:
             self._mate_kick_seen = v.mate_kick_time
             self._kicks.kicked(OURS, v.mate_kick_time, exact=False)
@@ -618,11 +624,14 @@ class Agent:
             who = kicker_of_jump(jump, math.hypot(*v.ball_vel), [(o.x, o.y) for o in v.opponents])
             if who is not None:
                 self._kicks.kicked(who, v.time - 1, exact=False)
+
+    def _track_own_kick(self, v: View, body_cmd: str) -> None:
+        """Our own kick of this cycle (sent with the ball kickable) in the back-pass state."""
         reach = self._p.kickable_area + OWN_KICK_MARGIN
         if body_cmd.startswith("(kick") and v.ball is not None and math.hypot(v.ball[0] - v.x,
                                                                              v.ball[1] - v.y) <= reach:
             self._own_kick_time = v.time
-            self._kicks.kicked(SELF, v.time, exact=False)
+            self._kicks.kicked(SELF if self.goalie else OURS, v.time, exact=False)
 
     def _announce(self, v: View, body_cmd: str, jump: tuple[float, float] | None) -> bool:
         """Whether a field player says KICK_SAY this cycle: at every kick, and the cycle after a tackle if it
@@ -685,7 +694,14 @@ class Agent:
             self.last_action = "let_in"
             return cmd
         if dist <= kickable:
+            if (not self.goalie and self._left_to_goalie < LEAVE_MAX
+                    and gk.leave_to_goalie(ball, v.teammates, self._kicks.catch_allowed())):
+                self._left_to_goalie += 1
+                self.last_action = "leave_to_goalie"
+                return self._turn_to(v, ball[0], ball[1])[0]
+            self._left_to_goalie = 0
             return self._with_ball(v, ball, mode, single=False)
+        self._left_to_goalie = 0
         # field players race among themselves: the goalie only leaves his line for balls in his area
         mates = v.teammates if self.goalie else tuple(t for t in v.teammates if not t.goalie)
         mm = self._type_models.lookup(v.types, v.mate_types) if v.types and v.mate_types else None

@@ -995,3 +995,48 @@ def test_pushed_out_behind_our_goal_line_the_back_walks_round_their_kick_in() ->
     assert a.last_action == "around"
     wx, wy = a.last_target
     assert math.hypot(wx - ball[0], wy - ball[1]) > 9.15 and wy > -35.4
+
+
+def test_leave_to_goalie_only_for_a_catch_he_may_make() -> None:
+    """The rule's cases by hand: in our area, the goalie (seen) within the catch rectangle's far corner
+    (sqrt(1.2^2 + 0.5^2) = 1.3 m, doc §5.4) and no back pass; any one missing, the field player plays on."""
+    keeper = mate(1, -48.0, 2.0, goalie=True)
+    assert gk.leave_to_goalie((-47.0, 2.5), [mate(4, -46.5, 2.5), keeper], True)
+    assert not gk.leave_to_goalie((-47.0, 2.5), [keeper], False)  # a back pass: he may not catch it
+    assert not gk.leave_to_goalie((-46.6, 2.0), [keeper], True)  # 1.4 m: beyond his catch reach
+    assert not gk.leave_to_goalie((-47.0, 2.5), [mate(4, -47.5, 2.5)], True)  # a field player is no goalie
+    unsure = PlayerInfo(1, -48.0, 2.0, 0.3, goalie=True)
+    assert not gk.leave_to_goalie((-47.0, 2.5), [unsure], True)  # not seen well enough
+    out = mate(1, -35.0, 2.0, goalie=True)
+    assert not gk.leave_to_goalie((-34.5, 2.0), [out], True)  # outside our area he cannot catch
+    # his body seen: the ball must lie in front of his shoulder line (the rectangle turns by at most 90°)
+    facing = PlayerInfo(1, -48.0, 2.0, 1.0, body=0.0, goalie=True)
+    behind = PlayerInfo(1, -48.0, 2.0, 1.0, body=180.0, goalie=True)
+    assert gk.leave_to_goalie((-47.0, 2.5), [facing], True)
+    assert not gk.leave_to_goalie((-47.0, 2.5), [behind], True)
+    blind = PlayerInfo(1, -48.0, 2.0, 1.0, body=None, goalie=True)
+    assert gk.leave_to_goalie((-48.9, 2.5), [blind], True)  # unseen body: 1.0 m away in any direction
+
+
+def test_field_player_leaves_a_catchable_ball_to_the_goalie_then_plays_it() -> None:
+    """A defender kicked the ball in the cycle our goalie caught it: a back pass (indirect free kick in our
+    box, a goal; session 10). With the goalie beside the ball the defender sends no kick for LEAVE_MAX
+    cycles; after that (the goalie did not take it) he plays it; after a teammate's announced kick (a
+    catch would be a back pass) he plays it at once."""
+    from team.agent import LEAVE_MAX
+
+    keeper = mate(1, -47.8, 1.8, goalie=True)
+    opps = (PlayerInfo(9, -40.0, 3.0),)
+    a = agent(4)
+    kinds = []
+    for t in range(LEAVE_MAX + 1):
+        v = view(x=-46.4, y=2.4, ball=(-47.0, 2.3), teammates=(keeper,), opponents=opps, time=100 + t)
+        name, _ = cmd_of(a.decide_view(v))
+        kinds.append((name, a.last_action))
+    assert all(n != "kick" and k == "leave_to_goalie" for n, k in kinds[:LEAVE_MAX]), kinds
+    assert kinds[LEAVE_MAX][1] != "leave_to_goalie", kinds
+    b = agent(4)
+    v = view(x=-46.4, y=2.4, ball=(-47.0, 2.3), teammates=(keeper,), opponents=opps, time=100,
+             mate_kick_time=99)
+    b.decide_view(v)
+    assert b.last_action != "leave_to_goalie"

@@ -7,6 +7,8 @@ to [-90, 90]; only in play_on, in our penalty area, outside the 5-cycle ban, nev
 from __future__ import annotations
 
 import math
+from collections.abc import Iterable
+from typing import Any
 
 from team.body import DEFAULT_BODY, BodyParams, step_dash, turn_actual, turn_moment_for
 from team.geometry import RAD, normalize_angle
@@ -36,6 +38,8 @@ FACE_SLACK = 40.0  # deg: more off his guard body direction than this, the goali
 TURN_BALL_DIST = 15.0  # ... when the ball is farther than this (no shot can come in the cycle he turns)
 KICK_SPOT = (-40.0, 13.0)  # inside our penalty area (x < -36, |y| < 20.16), |y| mirrored to the free side
 BLOCK_SPEED = 0.8  # m a cycle the goalie covers on the way to a shot's path (accelerating from rest)
+LEAVE_REACH = 1.3  # m (the catch rectangle's far corner): a ball this near our goalie is his to catch ...
+LEAVE_CONF = 0.5  # ... when he is seen well enough
 
 
 def in_our_area(x: float, y: float, margin: float = 0.0) -> bool:
@@ -67,6 +71,26 @@ def catch_dir(x: float, y: float, body: float, ball: tuple[float, float]) -> flo
         if inside and (best is None or abs(cand) < abs(best)):
             best = cand
     return best
+
+
+def leave_to_goalie(ball: tuple[float, float], mates: Iterable[Any], catch_allowed: bool) -> bool:
+    """A field player with the ball at his feet leaves it to our goalie: the ball is in our penalty area
+    within the goalie's catch rectangle (catch_dir from his seen body; LEAVE_REACH when his body is unseen)
+    and catching it would not be a back pass. A defender kicked the ball in
+    the very cycle our goalie caught it (the server ran the kick first: a back pass, an indirect free kick
+    in our box and a goal; helios halves, session 10)."""
+    if not catch_allowed or not in_our_area(ball[0], ball[1]):
+        return False
+    for t in mates:
+        if not getattr(t, "goalie", False) or t.conf < LEAVE_CONF:
+            continue
+        body = getattr(t, "body", None)
+        if body is None:  # his body direction unseen: the catch rectangle's reach in any direction
+            if math.hypot(t.x - ball[0], t.y - ball[1]) <= LEAVE_REACH:
+                return True
+        elif catch_dir(t.x, t.y, body, ball) is not None:
+            return True
+    return False
 
 
 def _dash_run(x: float, y: float, vx: float, vy: float, body: float, theta: float, k: int, effort: float,
