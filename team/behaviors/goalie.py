@@ -76,9 +76,9 @@ def catch_dir(x: float, y: float, body: float, ball: tuple[float, float]) -> flo
 def leave_to_goalie(ball: tuple[float, float], mates: Iterable[Any], catch_allowed: bool) -> bool:
     """A field player with the ball at his feet leaves it to our goalie: the ball is in our penalty area
     within the goalie's catch rectangle (catch_dir from his seen body; LEAVE_REACH when his body is unseen)
-    and catching it would not be a back pass. A defender kicked the ball in
-    the very cycle our goalie caught it (the server ran the kick first: a back pass, an indirect free kick
-    in our box and a goal; helios halves, session 10)."""
+    and catching it would not be a back pass. A defender kicked the ball in the very cycle our goalie
+    caught it (the server ran the kick first: a back pass, an indirect free kick in our box and a goal;
+    helios halves, session 10)."""
     if not catch_allowed or not in_our_area(ball[0], ball[1]):
         return False
     for t in mates:
