@@ -36,7 +36,8 @@ DRIBBLE_FACTOR = 0.95  # a dribble gains less than the same point reached by a p
 HOLD_FACTOR = 0.9
 # A pass or through pass that takes the ball back (more than BACK_MIN m) outside our third gains less: the
 # opponents close in and mark meanwhile (helios halves, session 8: our kept passes in midfield went back
-# 1.9-3.8 m on average and only 7 % of our possessions that started at x = 0..17.5 ever reached x = 17.5)
+# 1.9-3.8 m on average and only 7 % of our possessions that started at x = 0..17.5 ever reached x = 17.5).
+# With it and the lookahead below they still went back (session 10: -1.3 m in our half, -2.8 m in theirs).
 BACK_FACTOR = 0.85
 BACK_MIN = 2.0
 BACK_FROM_X = -17.5
@@ -57,7 +58,8 @@ BOX_RISK = 2.0
 # One step of lookahead: the best few passes, through passes and dribbles are re-valued by what the player who
 # takes the ball can do next (his own best kick, found with the same evaluation from the take point, the
 # opponents having closed in meanwhile); a pass to a player with an open way forward beats one to a player
-# who can only hold. Without it our kept passes in midfield went back 1.9-3.8 m on average (session 8).
+# who can only hold. Without it our kept passes in midfield went back 1.9-3.8 m on average (session 8); with
+# it they still do (session 10: see BACK_FACTOR): it rarely changes the choice.
 LOOKAHEAD = 4
 LOOK_DISCOUNT = 0.9  # the next action's score counts this much (it is one more kick away)
 LOOK_CLOSE = 0.6  # share of their way to the take point the opponents are assumed to have run by then
