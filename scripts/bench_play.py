@@ -217,6 +217,7 @@ def main(argv: list[str] | None = None) -> int:
     from team.match import MatchError, Terminated
 
     halves: list[Half] = []
+    failed = 0
     with tempfile.TemporaryDirectory(prefix="dfc-play-") as tmp:
         root = Path(args.log_dir or tmp)
         for i in range(args.halves):
@@ -224,8 +225,11 @@ def main(argv: list[str] | None = None) -> int:
                 h = play_half(args.cycles, root / f"half{i + 1}", args.opponent, args.player_log_level,
                               timeout)
             except MatchError as exc:
-                print(f"bench_play: half {i + 1}: {exc}", file=sys.stderr)
-                return 2
+                # one half that would not start (a player not ready in time on a loaded machine, session 11)
+                # must not throw away the halves already played: report it and go on
+                print(f"bench_play: half {i + 1}: {exc} (half skipped)", file=sys.stderr, flush=True)
+                failed += 1
+                continue
             except (KeyboardInterrupt, Terminated):
                 print(f"bench_play: interrupted in half {i + 1}; all processes stopped", file=sys.stderr)
                 return 130
@@ -238,8 +242,12 @@ def main(argv: list[str] | None = None) -> int:
                   f"exceptions {h.exceptions}" + (f"  notes: {'; '.join(h.notes)}" if h.notes else ""),
                   flush=True)
     n = len(halves)
+    if n == 0:
+        print(f"bench_play: all {failed} halves failed", file=sys.stderr)
+        return 2
     scale = 3000.0 / args.cycles
-    print(f"opponent: {args.opponent}, {n} half/halves of {args.cycles} cycles (synch)")
+    print(f"opponent: {args.opponent}, {n} half/halves of {args.cycles} cycles (synch)"
+          + (f"; {failed} more failed and are not counted" if failed else ""))
     print(f"goals per half (scaled to 3000 cycles): scored {sum(h.ours for h in halves) / n * scale:.2f}, "
           f"conceded {sum(h.theirs for h in halves) / n * scale:.2f}")
     shots, their_shots = sum(h.shots for h in halves), sum(h.their_shots for h in halves)
@@ -263,7 +271,7 @@ def main(argv: list[str] | None = None) -> int:
     print(f"our set plays: {sum(h.setplays for h in halves)}, ended in drop_ball: "
           f"{sum(h.stalled for h in halves)}, slowest {max(h.slowest for h in halves)} cycles")
     print(f"python exceptions in player logs: {sum(h.exceptions for h in halves)}")
-    return 0
+    return 1 if failed else 0
 
 
 if __name__ == "__main__":

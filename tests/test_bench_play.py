@@ -101,3 +101,30 @@ def test_conceded_times_read_the_referee_goals_only(tmp_path: Path) -> None:
     # per sixth of a 3000-cycle half (0-499, 500-999, ...): 2999 and 3000 (the final whistle) in the last
     assert bp.by_period([400, 2999, 3000, 500, 1499], 3000) == [1, 1, 1, 0, 0, 2]
     assert bp.by_period([], 300) == [0] * 6
+
+
+def test_a_half_that_fails_to_start_is_skipped_and_the_others_are_counted(monkeypatch, capsys) -> None:
+    """A MatchError in one half (a player not ready in time) costs that half only: the figures cover the
+    halves played, the failure is one stderr line, and the exit status is 1; all failing gives 2."""
+    from team.match import MatchError
+
+    bp = _bench_play()
+    played = iter([bp.Half(ours=1, theirs=0, shots=2), None, bp.Half(ours=0, theirs=3, their_shots=4)])
+
+    def fake_half(cycles, log_dir, opponent, level, timeout):
+        h = next(played)
+        if h is None:
+            raise MatchError("left team DelaunayFC exited: team start: player 1: no 'ready' within 180 s")
+        return h
+
+    monkeypatch.setattr(bp, "play_half", fake_half)
+    assert bp.main(["--halves", "3"]) == 1
+    out, err = capsys.readouterr()
+    assert err.strip().splitlines() == [
+        "bench_play: half 2: left team DelaunayFC exited: team start: player 1: no 'ready' within 180 s "
+        "(half skipped)"]
+    assert "2 half/halves of 3000 cycles (synch); 1 more failed and are not counted" in out
+    assert "scored 0.50, conceded 1.50" in out  # (1 + 0) / 2 and (0 + 3) / 2: the failed half left out
+    monkeypatch.setattr(bp, "play_half", lambda *a: (_ for _ in ()).throw(MatchError("no server")))
+    assert bp.main(["--halves", "2"]) == 2
+    assert "all 2 halves failed" in capsys.readouterr().err
