@@ -2,7 +2,8 @@
 
 score = success * gain + (1 - success) * loss, gain = field value where we would own the ball (1 for a goal),
 loss = -LOSS_WEIGHT * danger of the point where an opponent would win it. That is what makes a long clear
-beat a risky short pass deep in our half, and an open forward pass beat a safe sideways one.
+beat a risky short pass deep in our half. Outside our third the success is credited (`credited`): from SAFE_P
+up a kick counts as certain, so a fairly safe forward pass beats a certain sideways one.
 """
 
 from __future__ import annotations
@@ -65,6 +66,12 @@ LOOK_DISCOUNT = 0.9  # the next action's score counts this much (it is one more 
 LOOK_CLOSE = 0.6  # share of their way to the take point the opponents are assumed to have run by then
 LOOK_MIN_P = 0.3  # first actions less likely than this to keep the ball are not looked beyond
 LOOK_KINDS = ("pass", "through", "dribble")
+# Outside our third a kick whose success is at least SAFE_P counts as certain (below it, as success / SAFE_P):
+# there the loss branch is nearly 0, so a p-weighted score made a safe pass back beat any forward one (session
+# 10, helios halves: kept passes went back 2.8 m on average in their half, 1 shot of ours in 24 halves).
+# helios' chains do the same: a binary safety check, then the best resulting position.
+SAFE_P = 0.7
+SAFE_FROM_X = -17.5
 
 
 class Outcome(NamedTuple):
@@ -82,6 +89,11 @@ class Outcome(NamedTuple):
 
 def _loss(x: float, y: float) -> float:
     return -LOSS_WEIGHT * danger_at(x, y)
+
+
+def credited(p: float, ball_x: float) -> float:
+    """The success a kick or hold from ball_x is scored with: p in our third, min(1, p / SAFE_P) beyond it."""
+    return p if ball_x <= SAFE_FROM_X else min(1.0, p / SAFE_P)
 
 
 def _horizon_to_exit(ev: Evaluator, c: Candidate, bx: float, by: float, cap: int) -> int:
@@ -149,7 +161,8 @@ def _eval_kick(ev: Evaluator, snap: Snapshot, c: Candidate, onside: list[Reacher
         at = ev.ball_at(bx, by, c.ux, c.uy, c.speed, tk)
         f = factor * BACK_FACTOR if back and at[0] < bx - BACK_MIN else factor
         gk = field_value(at[0], at[1]) * f
-        sk = pk * gk + (1.0 - pk) * loss
+        ck = credited(pk, bx)
+        sk = ck * gk + (1.0 - ck) * loss
         if best is None or sk > best.score:
             best = Outcome(pk, sk, at, tk, who_recv, who_opp, t_opp, gk)
     assert best is not None
@@ -170,7 +183,8 @@ def _eval_hold(ev: Evaluator, snap: Snapshot) -> Outcome:
     """Keeping the ball where it is: the nearest opponent's reach time against the cycles we need."""
     bx, by = snap.ball_x, snap.ball_y
     p, best, who = _hold_success(ev, bx, by, HOLD_CYCLES)
-    score = p * field_value(bx, by) * HOLD_FACTOR + (1.0 - p) * _loss(bx, by)
+    c = credited(p, bx)
+    score = c * field_value(bx, by) * HOLD_FACTOR + (1.0 - c) * _loss(bx, by)
     return Outcome(p, score, (bx, by), 0.0, snap.unum, who, best if best < NEVER else NEVER)
 
 
@@ -225,7 +239,7 @@ def _next_snapshot(snap: Snapshot, c: Candidate, o: Outcome) -> Snapshot:
 
 def _look_ahead(snap: Snapshot, out: list[tuple[Candidate | None, Outcome]]) -> None:
     """Re-value the LOOKAHEAD best passes/through passes/dribbles in `out` (in place) by the taker's next
-    action: success * max(gain, LOOK_DISCOUNT * next score) + the unchanged loss branch."""
+    action: credited success * max(gain, LOOK_DISCOUNT * next score) + the unchanged loss branch."""
     if snap.play_mode != "play_on":
         return
     firsts = [(i, c, o) for i, (c, o) in enumerate(out)
@@ -236,7 +250,7 @@ def _look_ahead(snap: Snapshot, out: list[tuple[Candidate | None, Outcome]]) -> 
         best = max((o2.score for _, o2 in nxt), default=0.0)
         better = LOOK_DISCOUNT * best - o.gain
         if better > 0.0:
-            out[i] = (c, o._replace(score=o.score + o.success * better))
+            out[i] = (c, o._replace(score=o.score + credited(o.success, snap.ball_x) * better))
 
 
 def _evaluate_all(snap: Snapshot, intercept: InterceptFn | None,
