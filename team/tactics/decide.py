@@ -51,7 +51,7 @@ PASS_EXTRA = 6  # cycles beyond the ball's arrival at the target still checked
 # said (self-play and helios halves, 2026-12-13: dribbles 0.88 predicted / 0.48 kept, clears 0.90 / 0.50,
 # through passes 0.83 / 0.30, passes 0.76 / 0.63); these shifts fit the outcomes best (least Brier score,
 # scripts/calibrate_actions.py). Picking the best of many noisy estimates favours the overrated ones.
-KIND_RISK = {"pass": 1.0, "through": 2.5, "dribble": 2.25, "clear": 2.0}
+KIND_RISK = {"pass": 1.0, "through": 2.5, "dribble": 0.5, "clear": 2.0}
 # ... and taken off again for any kick from inside our penalty area: of our kicks of 1.5 m/cycle or more
 # from there (nine helios halves of session 4), 31 of the 72 that stayed in play went to helios, whose
 # first touch was (median) at x = -33, in front of our box; a third of helios' goals came within 25 cycles.
