@@ -51,6 +51,8 @@ PASS_EXTRA = 6  # cycles beyond the ball's arrival at the target still checked
 # said (self-play and helios halves, 2026-12-13: dribbles 0.88 predicted / 0.48 kept, clears 0.90 / 0.50,
 # through passes 0.83 / 0.30, passes 0.76 / 0.63); these shifts fit the outcomes best (least Brier score,
 # scripts/calibrate_actions.py). Picking the best of many noisy estimates favours the overrated ones.
+# Dribbles were refitted in session 11: since they became one kick valued where they end, the chosen ones
+# kept the ball 0.83 of the time (10 helios halves) and the fit wanted 2 cycles less than the old 2.25.
 KIND_RISK = {"pass": 1.0, "through": 2.5, "dribble": 0.5, "clear": 2.0}
 # ... and taken off again for any kick from inside our penalty area: of our kicks of 1.5 m/cycle or more
 # from there (nine helios halves of session 4), 31 of the 72 that stayed in play went to helios, whose
