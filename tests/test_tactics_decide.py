@@ -10,8 +10,7 @@ from hypothesis import strategies as st
 from test_tactics_evaluate import brute_first
 
 from team.tactics import Action, PlayerInfo, Snapshot, decide_with_ball, rank_actions
-from team.tactics import decide as decide_module
-from team.tactics.decide import GOAL_GAIN, SAFE_FROM_X, SAFE_P, credited
+from team.tactics.decide import GOAL_GAIN
 from team.tactics.evaluate import Reacher
 from team.tactics.offside import offside_applies
 from team.tactics.reach import skill_intercept
@@ -47,7 +46,7 @@ def test_open_teammate_far_ahead_gets_the_pass(model):
              opps=[*DEEP_DEFENCE, (7, -20.0, 28.0), (8, -20.0, -28.0)])
     a = decide(s, model)
     assert a.kind in ("pass", "through") and a.receiver == 9
-    assert abs(a.direction) < 10.0 and a.success >= SAFE_P
+    assert abs(a.direction) < 10.0 and a.success > 0.8
 
 
 @pytest.mark.parametrize("model", MODELS)
@@ -323,28 +322,3 @@ def test_passes_back_outside_our_third_gain_less(bx: float, monkeypatch: pytest.
         want = a.score * (0.85 if back else 1.0)  # BACK_FACTOR as a literal: the rule's number
         assert with_rule[key].score == pytest.approx(want, rel=1e-9), (key, back)
     assert any(a.receive_at[0] < bx - dm.BACK_MIN for a in plain.values())  # a back pass was judged
-
-
-@given(st.floats(0.0, 1.0), st.floats(-52.5, 52.5))
-def test_credited_success_is_p_in_our_third_and_certain_from_safe_p_beyond(p, x):
-    c = credited(p, x)
-    if x <= SAFE_FROM_X:
-        assert c == p
-    else:
-        assert c >= p and (c == 1.0) == (p >= SAFE_P)
-        assert c == pytest.approx(min(1.0, p / SAFE_P))
-
-
-@pytest.mark.parametrize("model", MODELS)
-def test_safe_forward_pass_beats_a_certain_sideways_one_outside_our_third(model, monkeypatch):
-    # In their half losing the ball costs nearly nothing, so a p-weighted score takes the certain sideways
-    # pass to 7; with success >= SAFE_P counted as certain the pass goes forward to 9 (taken 5-7 m further up).
-    s = snap((15.0, 0.0), mates=[(7, 18.0, -8.0), (9, 31.0, 1.0)],
-             opps=[PlayerInfo(1, 50.0, 0.0, goalie=GOALIE), (4, 33.0, 8.0), (2, 38.0, -12.0), (5, 16.6, 0.0),
-                   (6, 8.0, -25.0)])
-    a = decide(s, model)
-    assert a.receiver == 9 and a.receive_at[0] > 22.0
-    assert SAFE_P <= a.success < 0.95  # really a risky pass: the rule decided it
-    monkeypatch.setattr(decide_module, "SAFE_P", 1.0)  # credit off: the plain p-weighted score
-    old = decide(s, model)
-    assert old.receiver == 7 and old.success > 0.95

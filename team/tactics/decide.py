@@ -2,8 +2,7 @@
 
 score = success * gain + (1 - success) * loss, gain = field value where we would own the ball (1 for a goal),
 loss = -LOSS_WEIGHT * danger of the point where an opponent would win it. That is what makes a long clear
-beat a risky short pass deep in our half. Outside our third the success is credited (`credited`): from SAFE_P
-up a kick counts as certain, so a fairly safe forward pass beats a certain sideways one.
+beat a risky short pass deep in our half, and an open forward pass beat a safe sideways one.
 """
 
 from __future__ import annotations
@@ -51,9 +50,7 @@ PASS_EXTRA = 6  # cycles beyond the ball's arrival at the target still checked
 # said (self-play and helios halves, 2026-12-13: dribbles 0.88 predicted / 0.48 kept, clears 0.90 / 0.50,
 # through passes 0.83 / 0.30, passes 0.76 / 0.63); these shifts fit the outcomes best (least Brier score,
 # scripts/calibrate_actions.py). Picking the best of many noisy estimates favours the overrated ones.
-# Dribbles were refitted in session 11: since they became one kick valued where they end, the chosen ones
-# kept the ball 0.83 of the time (10 helios halves) and the fit wanted 2 cycles less than the old 2.25.
-KIND_RISK = {"pass": 1.0, "through": 2.5, "dribble": 0.5, "clear": 2.0}
+KIND_RISK = {"pass": 1.0, "through": 2.5, "dribble": 2.25, "clear": 2.0}
 # ... and taken off again for any kick from inside our penalty area: of our kicks of 1.5 m/cycle or more
 # from there (nine helios halves of session 4), 31 of the 72 that stayed in play went to helios, whose
 # first touch was (median) at x = -33, in front of our box; a third of helios' goals came within 25 cycles.
@@ -68,12 +65,6 @@ LOOK_DISCOUNT = 0.9  # the next action's score counts this much (it is one more 
 LOOK_CLOSE = 0.6  # share of their way to the take point the opponents are assumed to have run by then
 LOOK_MIN_P = 0.3  # first actions less likely than this to keep the ball are not looked beyond
 LOOK_KINDS = ("pass", "through", "dribble")
-# Outside our third a kick whose success is at least SAFE_P counts as certain (below it, as success / SAFE_P):
-# there the loss branch is nearly 0, so a p-weighted score made a safe pass back beat any forward one (session
-# 10, helios halves: kept passes went back 2.8 m on average in their half, 1 shot of ours in 24 halves).
-# helios' chains do the same: a binary safety check, then the best resulting position.
-SAFE_P = 0.7
-SAFE_FROM_X = -17.5
 
 
 class Outcome(NamedTuple):
@@ -91,11 +82,6 @@ class Outcome(NamedTuple):
 
 def _loss(x: float, y: float) -> float:
     return -LOSS_WEIGHT * danger_at(x, y)
-
-
-def credited(p: float, ball_x: float) -> float:
-    """The success a kick or hold from ball_x is scored with: p in our third, min(1, p / SAFE_P) beyond it."""
-    return p if ball_x <= SAFE_FROM_X else min(1.0, p / SAFE_P)
 
 
 def _horizon_to_exit(ev: Evaluator, c: Candidate, bx: float, by: float, cap: int) -> int:
@@ -163,8 +149,7 @@ def _eval_kick(ev: Evaluator, snap: Snapshot, c: Candidate, onside: list[Reacher
         at = ev.ball_at(bx, by, c.ux, c.uy, c.speed, tk)
         f = factor * BACK_FACTOR if back and at[0] < bx - BACK_MIN else factor
         gk = field_value(at[0], at[1]) * f
-        ck = credited(pk, bx)
-        sk = ck * gk + (1.0 - ck) * loss
+        sk = pk * gk + (1.0 - pk) * loss
         if best is None or sk > best.score:
             best = Outcome(pk, sk, at, tk, who_recv, who_opp, t_opp, gk)
     assert best is not None
@@ -185,8 +170,7 @@ def _eval_hold(ev: Evaluator, snap: Snapshot) -> Outcome:
     """Keeping the ball where it is: the nearest opponent's reach time against the cycles we need."""
     bx, by = snap.ball_x, snap.ball_y
     p, best, who = _hold_success(ev, bx, by, HOLD_CYCLES)
-    c = credited(p, bx)
-    score = c * field_value(bx, by) * HOLD_FACTOR + (1.0 - c) * _loss(bx, by)
+    score = p * field_value(bx, by) * HOLD_FACTOR + (1.0 - p) * _loss(bx, by)
     return Outcome(p, score, (bx, by), 0.0, snap.unum, who, best if best < NEVER else NEVER)
 
 
@@ -241,7 +225,7 @@ def _next_snapshot(snap: Snapshot, c: Candidate, o: Outcome) -> Snapshot:
 
 def _look_ahead(snap: Snapshot, out: list[tuple[Candidate | None, Outcome]]) -> None:
     """Re-value the LOOKAHEAD best passes/through passes/dribbles in `out` (in place) by the taker's next
-    action: credited success * max(gain, LOOK_DISCOUNT * next score) + the unchanged loss branch."""
+    action: success * max(gain, LOOK_DISCOUNT * next score) + the unchanged loss branch."""
     if snap.play_mode != "play_on":
         return
     firsts = [(i, c, o) for i, (c, o) in enumerate(out)
@@ -252,7 +236,7 @@ def _look_ahead(snap: Snapshot, out: list[tuple[Candidate | None, Outcome]]) -> 
         best = max((o2.score for _, o2 in nxt), default=0.0)
         better = LOOK_DISCOUNT * best - o.gain
         if better > 0.0:
-            out[i] = (c, o._replace(score=o.score + credited(o.success, snap.ball_x) * better))
+            out[i] = (c, o._replace(score=o.score + o.success * better))
 
 
 def _evaluate_all(snap: Snapshot, intercept: InterceptFn | None,
