@@ -4,7 +4,8 @@ Usage: python scripts/attack_report.py DIR_OR_RCG [...] [--team DelaunayFC]
 Each argument is a match directory (one .rcg and one .rcl, as bench_play.py --log-dir writes them) or an .rcg
 with its .rcl beside it. The tables pool all matches, one for our team and one for its opponents; the last
 line gives the chains a match (a half in bench_play.py) that got past x = 17.5 and x = 30: a cheaper proxy
-for attacking play than goals (team/replay/possession.py).
+for attacking play than goals (team/replay/possession.py). A third table gives, by where the ball was, the
+opponents' offside line and our most advanced player (team/replay/depth.py): the room our forwards leave.
 """
 
 from __future__ import annotations
@@ -17,6 +18,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
+from team.replay import depth as dp  # noqa: E402
 from team.replay import outcomes as oc  # noqa: E402
 from team.replay import possession as ps  # noqa: E402
 from team.replay.rcg import LogError  # noqa: E402
@@ -36,8 +38,9 @@ def match_files(arg: str) -> tuple[Path, Path]:
     raise ValueError(f"{p}: no {stem}.rcl beside it (the touches come from the rcl)")
 
 
-def match_chains(rcg: Path, rcl: Path, team: str) -> tuple[list[ps.Chain], list[ps.Chain]]:
-    """(our chains, the opponents' chains) of one match."""
+def match_chains(rcg: Path, rcl: Path, team: str,
+                 depth: list[dp.DepthRow] | None = None) -> tuple[list[ps.Chain], list[ps.Chain]]:
+    """(our chains, the opponents' chains) of one match; `depth` (if given) gets our depth rows appended."""
     frames, left, right = oc.read_frames(rcg)
     if team not in (left, right):
         raise ValueError(f"{rcg}: team {team!r} is not in this game (left {left!r}, right {right!r})")
@@ -46,7 +49,24 @@ def match_chains(rcg: Path, rcl: Path, team: str) -> tuple[list[ps.Chain], list[
     touches = oc.find_touches(oc.read_contacts(rcl), frames, sides)
     ours = ps.chains(touches, frames, team, sides[team])
     theirs = ps.chains(touches, frames, other, sides[other]) if other is not None else []
+    if depth is not None:
+        depth.extend(dp.depth_by_band(frames.values(), sides[team]))
     return ours, theirs
+
+
+def depth_table(title: str, rows: list[dp.DepthRow]) -> str:
+    """Our attacking depth by ball band, pooled over matches (weighted by shows)."""
+    lines = [f"{title}: where the opponents' offside line and our most advanced player stood (play_on)",
+             f"  {'ball x':>13s} {'shows':>6s} {'their line':>10s} {'our top':>8s} {'gap':>5s} "
+             f"{f'ours >= {dp.AHEAD:g} m ahead':>18s}"]
+    for lo in sorted({r.lo for r in rows}):
+        sel = [r for r in rows if r.lo == lo]
+        n = sum(r.n for r in sel)
+        line, top, ahead = (sum(getattr(r, a) * r.n for r in sel) / n
+                            for a in ("their_line", "our_top", "ahead"))
+        lines.append(f"  {lo:6.1f}..{lo + dp.BAND:5.1f} {n:6d} {line:10.1f} {top:8.1f} {line - top:5.1f} "
+                     f"{ahead:18.1f}")
+    return "\n".join(lines)
 
 
 def table(title: str, cs: list[ps.Chain], halves: int) -> str:
@@ -72,10 +92,11 @@ def main(argv: list[str] | None = None) -> int:
     logging.basicConfig(level=logging.WARNING, format="%(levelname)s %(name)s: %(message)s")
     ours: list[ps.Chain] = []
     theirs: list[ps.Chain] = []
+    depth: list[dp.DepthRow] = []
     try:
         for i, m in enumerate(args.matches, 1):
             print(f"reading {i}/{len(args.matches)}: {m}", file=sys.stderr)
-            a, b = match_chains(*match_files(m), args.team)
+            a, b = match_chains(*match_files(m), args.team, depth)
             ours += a
             theirs += b
     except (ValueError, OSError, LogError) as exc:
@@ -85,6 +106,7 @@ def main(argv: list[str] | None = None) -> int:
     print(f"{n} match{'es' if n != 1 else ''}")
     print(table(args.team, ours, n))
     print(table("opponents", theirs, n))
+    print(depth_table(args.team, depth))
     return 0
 
 

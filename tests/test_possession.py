@@ -82,6 +82,7 @@ def test_report_on_the_reference_half(shared_dir: Path, capsys: pytest.CaptureFi
     assert ar.main([str(rcg), "--team", "HELIOS_A"]) == 0
     out = capsys.readouterr().out
     assert "HELIOS_A:" in out and "opponents:" in out and "per match:" in out
+    assert "where the opponents' offside line and our most advanced player stood" in out
 
 
 def test_report_errors_are_one_line(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
