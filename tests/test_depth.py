@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import pytest
 
-from team.replay.depth import depth_by_band, offside_line
+from team.replay.depth import depth_by_band
 from team.replay.outcomes import Frame
 
 
@@ -51,7 +51,10 @@ def test_bands_average_and_skip_stoppages() -> None:
         depth_by_band([f1], "x")
 
 
-def test_offside_line_is_never_behind_the_ball_or_halfway() -> None:
-    assert offside_line([50.0, 10.0, 5.0], 20.0) == 20.0  # ball ahead of their second-last
-    assert offside_line([50.0, -10.0], -30.0) == 0.0  # nobody offside in his own half
-    assert offside_line([50.0, 30.0, 12.0], 5.0) == 30.0
+def test_the_line_is_never_behind_the_ball_or_halfway_and_the_ends_fall_in_the_end_bands() -> None:
+    ahead = frame((20.0, 0.0), OURS, [(50.0, 0.0), (10.0, 0.0)])  # ball beyond their second-last
+    own = frame((-30.0, 0.0), OURS, [(50.0, 0.0), (-10.0, 0.0)])  # nobody is offside in his own half
+    out = frame((53.0, 0.0), OURS, THEIRS)  # the ball just over their goal line, still in play_on
+    rows = {r.lo: r for r in depth_by_band([ahead, own, out], "l")}
+    assert rows[7.5].their_line == 20.0 and rows[-37.5].their_line == 0.0
+    assert rows[37.5].n == 1 and rows[37.5].their_line == 53.0

@@ -12,9 +12,11 @@ from collections.abc import Iterable
 from dataclasses import dataclass
 
 from team.replay.outcomes import Frame
+from team.tactics.offside import offside_line_for_us
 
 BAND = 15.0
 HALF_L = 52.5
+N_BANDS = 7  # 105 m / BAND
 AHEAD = 5.0  # m ahead of the ball that counts as a forward option
 
 
@@ -31,13 +33,6 @@ class DepthRow:
     ahead: float
 
 
-def offside_line(xs: Iterable[float], ball_x: float) -> float:
-    """The line our players must stay behind: the opponents' second-last player, the ball, or halfway."""
-    s = sorted(xs, reverse=True)
-    second = s[1] if len(s) > 1 else -HALF_L
-    return max(second, ball_x, 0.0)
-
-
 def depth_by_band(frames: Iterable[Frame], side: str) -> list[DepthRow]:
     """One row per ball band (15 m, from our goal line) holding play_on shows, for the team on `side`."""
     if side not in ("l", "r"):
@@ -52,10 +47,10 @@ def depth_by_band(frames: Iterable[Frame], side: str) -> list[DepthRow]:
         theirs = [sign * p[0] for (s, _), p in f.players.items() if s != side]
         if not ours or not theirs:
             continue
-        k = min(int((bx + HALF_L) // BAND), int(2 * HALF_L // BAND) - 1) if bx > -HALF_L else 0
+        k = min(max(int((bx + HALF_L) // BAND), 0), N_BANDS - 1)
         acc = sums.setdefault(k, [0.0, 0.0, 0.0, 0.0])
         acc[0] += 1
-        acc[1] += offside_line(theirs, bx)
+        acc[1] += offside_line_for_us(theirs, bx)
         acc[2] += max(ours)
         acc[3] += sum(x >= bx + AHEAD for x in ours)
     return [DepthRow(k * BAND - HALF_L, (k + 1) * BAND - HALF_L, int(a[0]), a[1] / a[0], a[2] / a[0],
