@@ -38,9 +38,14 @@ def match_files(arg: str) -> tuple[Path, Path]:
     raise ValueError(f"{p}: no {stem}.rcl beside it (the touches come from the rcl)")
 
 
-def match_chains(rcg: Path, rcl: Path, team: str,
-                 depth: list[dp.DepthRow] | None = None) -> tuple[list[ps.Chain], list[ps.Chain]]:
-    """(our chains, the opponents' chains) of one match; `depth` (if given) gets our depth rows appended."""
+def match_chains(rcg: Path, rcl: Path, team: str) -> tuple[list[ps.Chain], list[ps.Chain]]:
+    """(our chains, the opponents' chains) of one match."""
+    ours, theirs, _ = read_match(rcg, rcl, team)
+    return ours, theirs
+
+
+def read_match(rcg: Path, rcl: Path, team: str) -> tuple[list[ps.Chain], list[ps.Chain], list[dp.DepthRow]]:
+    """(our chains, the opponents' chains, our depth rows) of one match, reading its frames once."""
     frames, left, right = oc.read_frames(rcg)
     if team not in (left, right):
         raise ValueError(f"{rcg}: team {team!r} is not in this game (left {left!r}, right {right!r})")
@@ -49,9 +54,7 @@ def match_chains(rcg: Path, rcl: Path, team: str,
     touches = oc.find_touches(oc.read_contacts(rcl), frames, sides)
     ours = ps.chains(touches, frames, team, sides[team])
     theirs = ps.chains(touches, frames, other, sides[other]) if other is not None else []
-    if depth is not None:
-        depth.extend(dp.depth_by_band(frames.values(), sides[team]))
-    return ours, theirs
+    return ours, theirs, dp.depth_by_band(frames.values(), sides[team])
 
 
 def depth_table(title: str, rows: list[dp.DepthRow]) -> str:
@@ -64,7 +67,7 @@ def depth_table(title: str, rows: list[dp.DepthRow]) -> str:
         n = sum(r.n for r in sel)
         line, top, ahead = (sum(getattr(r, a) * r.n for r in sel) / n
                             for a in ("their_line", "our_top", "ahead"))
-        lines.append(f"  {lo:6.1f}..{lo + dp.BAND:5.1f} {n:6d} {line:10.1f} {top:8.1f} {line - top:5.1f} "
+        lines.append(f"  {lo:6.1f}..{sel[0].hi:5.1f} {n:6d} {line:10.1f} {top:8.1f} {line - top:5.1f} "
                      f"{ahead:18.1f}")
     return "\n".join(lines)
 
@@ -96,9 +99,10 @@ def main(argv: list[str] | None = None) -> int:
     try:
         for i, m in enumerate(args.matches, 1):
             print(f"reading {i}/{len(args.matches)}: {m}", file=sys.stderr)
-            a, b = match_chains(*match_files(m), args.team, depth)
+            a, b, d = read_match(*match_files(m), args.team)
             ours += a
             theirs += b
+            depth += d
     except (ValueError, OSError, LogError) as exc:
         print(f"attack_report: error: {exc}", file=sys.stderr)
         return 2
