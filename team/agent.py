@@ -83,6 +83,9 @@ HOLD_MAX = 3  # after this many holds in a row the ball must be played (holding 
 DRIBBLE_FOLLOW = 2  # cycles after a dribble kick spent running after the ball, not kicking it
 FOLLOW_AHEAD = 2  # ... towards where it will be this many cycles later
 INTENT_OPP_RADIUS = 2.0  # m: an opponent this near the ball ends a dribbler's run after the ball
+# kicks one multi-kick action may take; its last is a single kick whatever the plan says (a replanned shot
+# went round the shooter's body for 8 cycles in front of the goal, self-play 2026-12-21)
+INTENT_MAX_KICKS = 3
 LOW_STAMINA_MARGIN = 50.0  # stamina this near the recovery threshold counts as exhausted
 LOW_POWER = 25.0  # dash power of exhausted players (the policy would allow 0): slow, but no standstill
 LOW_POWER_URGENT = 45.0
@@ -351,7 +354,8 @@ class Agent:
         self._prev_ball_vel = (0.0, 0.0)
         self._prev_ball_pos: tuple[float, float] | None = None
         self._kick_pred: tuple[tuple[float, float], tuple[float, float]] | None = None
-        self._intent: tuple[Action, int] | None = None  # multi-kick action and the cycle of its next kick
+        # multi-kick action, the cycle of its next kick and the kicks it has taken
+        self._intent: tuple[Action, int, int] | None = None
         self._holds = 0  # consecutive with-ball decisions that held the ball
         self._follow_until = -1  # after a dribble kick: run after the ball until this cycle
         self._watch: tuple[float, float] | None = None  # this cycle's marked opponent (the neck looks too)
@@ -750,10 +754,9 @@ class Agent:
             if cmd is not None:
                 self.last_action = "dribble_run"
                 return cmd
-        action = self._intended(v, ball, single)
-        if action is None:
-            action = self._choose(v, ball, mode)
-        return self._carry_out(v, ball, mode, action, single)
+        intent = self._intended(single)
+        action, done = intent if intent is not None else (self._choose(v, ball, mode), 0)
+        return self._carry_out(v, ball, mode, action, single, done)
 
     def _choose(self, v: View, ball: tuple[float, float], mode: str) -> Action:
         """The best with-ball action for this cycle's view (no command sent)."""
@@ -764,29 +767,33 @@ class Agent:
         # the goalie never holds: he plays the ball away at once (see candidates.generate)
         return wb.choose(snap, allow_hold=self._holds < HOLD_MAX and not self.goalie)
 
-    def _carry_out(self, v: View, ball: tuple[float, float], mode: str, action: Action, single: bool) -> str:
-        """The command that carries out ``action`` (logged with its reason and success)."""
+    def _carry_out(self, v: View, ball: tuple[float, float], mode: str, action: Action, single: bool,
+                   done: int = 0) -> str:
+        """The command that carries out ``action`` (logged with its reason and success); ``done`` = kicks
+        the action has already taken (its last allowed one is a single kick)."""
         self.last_action = action.kind
         self._holds = self._holds + 1 if action.kind == "hold" else 0
         self._intent = None
         if action.score <= -1.0 and action.kind == "hold":
             cmd = wb.clear_kick(v.x, v.y, v.body, ball, v.ball_vel, self._p, v.vx, v.vy)
         else:
-            cmd, kicks = wb.kick_step(action, v.x, v.y, v.vx, v.vy, v.body, ball, v.ball_vel, self._p, single)
-            if kicks > 1 and not single:
-                self._intent = (action, self._cycle + 1)
+            last = single or done >= INTENT_MAX_KICKS - 1
+            cmd, kicks = wb.kick_step(action, v.x, v.y, v.vx, v.vy, v.body, ball, v.ball_vel, self._p, last)
+            if kicks > 1 and not last:
+                self._intent = (action, self._cycle + 1, done + 1)
             elif action.kind == "dribble" and kicks == 1:
                 self._follow_until = self._cycle + DRIBBLE_FOLLOW
         log.info("%s %s at (%.1f, %.1f): %s -> %s (%s; p %.2f)", mode, self.unum, v.x, v.y, action.kind, cmd,
                  action.reason, action.success)
         return cmd
 
-    def _intended(self, v: View, ball: tuple[float, float], single: bool) -> Action | None:
-        """The action of a multi-kick plan started last cycle (a fresh decision when an opponent came near
-        chose another shot point each cycle and the ball went round the shooter for six cycles)."""
+    def _intended(self, single: bool) -> tuple[Action, int] | None:
+        """The action of a multi-kick plan started last cycle and the kicks it has taken (a fresh decision
+        when an opponent came near chose another shot point each cycle and the ball went round the shooter
+        for six cycles)."""
         if self._intent is None or single or self._intent[1] != self._cycle:
             return None
-        return self._intent[0]
+        return self._intent[0], self._intent[2]
 
     @staticmethod
     def _opponent_near(v: View, ball: tuple[float, float]) -> bool:

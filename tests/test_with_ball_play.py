@@ -106,6 +106,33 @@ def test_a_multi_kick_shot_is_carried_through_without_deciding_anew(monkeypatch:
     assert vx > 2.0 and abs(ball[1] + vy * (52.5 - ball[0]) / vx) < 7.01
 
 
+def test_one_multi_kick_action_takes_at_most_three_kicks(monkeypatch: pytest.MonkeyPatch) -> None:
+    """A plan that, replanned each cycle, always wants more kicks (the ball going round the shooter): the
+    action's third kick is a single kick, and the fourth cycle decides anew."""
+    from team.agent import INTENT_MAX_KICKS
+
+    calls: list[bool] = []
+    chosen: list[int] = []
+    real_choose = wb.choose
+
+    def endless(*args: object) -> tuple[str, int]:
+        calls.append(bool(args[-1]))
+        return "(kick 10 90)", 1 if args[-1] else 3
+
+    def counting(*args: object, **kw: object) -> object:
+        chosen.append(len(calls))
+        return real_choose(*args, **kw)  # type: ignore[arg-type]
+
+    monkeypatch.setattr(wb, "kick_step", endless)
+    monkeypatch.setattr(wb, "choose", counting)
+    a = agent(9)
+    for _ in range(INTENT_MAX_KICKS + 1):
+        a.decide_view(view(x=38.0, y=0.0, body=0.0, ball=(37.4, 0.0), opponents=(GOALIE,)))
+    assert a.last_action == "shoot"
+    assert calls == [False] * (INTENT_MAX_KICKS - 1) + [True, False]
+    assert chosen == [0, INTENT_MAX_KICKS]  # decided at the first kick and after the forced single one
+
+
 def test_after_a_dribble_kick_the_dribbler_runs_after_the_ball() -> None:
     a = agent(9)
     px, py, body, pvx = 0.0, 0.0, 0.0, 0.5  # running forward with the ball
