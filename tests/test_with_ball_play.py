@@ -106,6 +106,24 @@ def test_a_multi_kick_shot_is_carried_through_without_deciding_anew(monkeypatch:
     assert vx > 2.0 and abs(ball[1] + vy * (52.5 - ball[0]) / vx) < 7.01
 
 
+def test_a_shot_one_kick_can_nearly_make_is_one_kick() -> None:
+    """One kick gives 2.89 of the 3.0 wanted (ball 0.5 m ahead, rolling on at 0.3): a shot takes that kick;
+    any other kind keeps the planner's exactness and goes round the body (three kicks) for the last 0.11."""
+    from team.skills.kick import KickParams, max_first_speed
+
+    kp = KickParams()
+    ball, vel = (0.5, 0.0), (0.3, 0.0)
+    one = max_first_speed(ball, vel, 0.0, 0.0, kp)
+    assert kp.speed_max - wb.SHOT_TOLERANCE < one < kp.speed_max - 0.05
+    for kind, kicks in (("shoot", 1), ("pass", 3)):
+        act = wb.Action(kind, (52.5, 0.0), kp.speed_max, 0.0)
+        cmd, n = wb.kick_step(act, 0.0, 0.0, 0.0, 0.0, 0.0, ball, vel, kp, single=False)
+        assert n == kicks, kind
+        if kind == "shoot":  # and that kick is the full one along the shot
+            vx, vy = kick_result(0.0, 0.0, 0.0, *ball, *(float(a) for a in cmd[6:-1].split()), ball_vel=vel)
+            assert vx == pytest.approx(one, abs=0.01) and abs(vy) < 0.01
+
+
 def test_one_multi_kick_action_takes_at_most_three_kicks(monkeypatch: pytest.MonkeyPatch) -> None:
     """A plan that, replanned each cycle, always wants more kicks (the ball going round the shooter): the
     action's third kick is a single kick, and the fourth cycle decides anew."""
