@@ -298,6 +298,14 @@ def positioning_only_from_env() -> bool:
     return os.environ.get(POSITIONING_ENV, "") not in ("", "0", "false", "no")
 
 
+class Intent(NamedTuple):
+    """A multi-kick action under way: the action, the cycle its next kick is due and the kicks taken."""
+
+    action: Action
+    cycle: int
+    kicks: int
+
+
 class Agent:
     """The agent of one player; ``decide(world)`` returns this cycle's commands.
 
@@ -354,8 +362,7 @@ class Agent:
         self._prev_ball_vel = (0.0, 0.0)
         self._prev_ball_pos: tuple[float, float] | None = None
         self._kick_pred: tuple[tuple[float, float], tuple[float, float]] | None = None
-        # multi-kick action, the cycle of its next kick and the kicks it has taken
-        self._intent: tuple[Action, int, int] | None = None
+        self._intent: Intent | None = None  # the multi-kick action under way
         self._holds = 0  # consecutive with-ball decisions that held the ball
         self._follow_until = -1  # after a dribble kick: run after the ball until this cycle
         self._watch: tuple[float, float] | None = None  # this cycle's marked opponent (the neck looks too)
@@ -691,7 +698,7 @@ class Agent:
                 return self._our_restart(v, ball, base, dist, mode)
             return self._positioning(v, ball, base, ours, our_ball=False)
         # play_on / drop_ball
-        mid_plan = self._intent is not None and self._intent[1] == self._cycle
+        mid_plan = self._intent is not None and self._intent.cycle == self._cycle
         if not self.goalie and not mid_plan and goes_in(ball, v.ball_vel):
             # our shot on its way in: nobody of ours touches it (teammates used to chase and stop our shots)
             cmd = self._positioning(v, ball, base, ours, our_ball=True)
@@ -780,7 +787,7 @@ class Agent:
             last = single or done >= INTENT_MAX_KICKS - 1
             cmd, kicks = wb.kick_step(action, v.x, v.y, v.vx, v.vy, v.body, ball, v.ball_vel, self._p, last)
             if kicks > 1 and not last:
-                self._intent = (action, self._cycle + 1, done + 1)
+                self._intent = Intent(action, self._cycle + 1, done + 1)
             elif action.kind == "dribble" and kicks == 1:
                 self._follow_until = self._cycle + DRIBBLE_FOLLOW
         log.info("%s %s at (%.1f, %.1f): %s -> %s (%s; p %.2f)", mode, self.unum, v.x, v.y, action.kind, cmd,
@@ -791,9 +798,9 @@ class Agent:
         """The action of a multi-kick plan started last cycle and the kicks it has taken (a fresh decision
         when an opponent came near chose another shot point each cycle and the ball went round the shooter
         for six cycles)."""
-        if self._intent is None or single or self._intent[1] != self._cycle:
+        if self._intent is None or single or self._intent.cycle != self._cycle:
             return None
-        return self._intent[0], self._intent[2]
+        return self._intent.action, self._intent.kicks
 
     @staticmethod
     def _opponent_near(v: View, ball: tuple[float, float]) -> bool:
