@@ -11,7 +11,7 @@ from collections.abc import Mapping, Sequence
 from typing import Any
 
 from team.geometry import RAD, normalize_angle
-from team.skills.kick import kick_command, kick_params, plan_kick, stop_ball
+from team.skills.kick import TOLERANCE, kick_command, kick_params, plan_kick, stop_ball
 from team.tactics import Action, Snapshot, decide_with_ball
 from team.tactics.reach import skill_intercept
 
@@ -19,10 +19,10 @@ log = logging.getLogger(__name__)
 
 THEIR_GOAL = (52.5, 0.0)
 # m/cycle: a shot plan with fewer kicks wins when its speed falls short by at most this much (other kicks:
-# the planner's 0.02). Under the server's kick noise (up to 0.1-0.2 m/cycle per full kick) the exact plan
-# went round the body in three kicks even where one kick gave 2.89 of the 3.0 wanted; replanned each cycle,
-# 53 % of two-kick shots took three kicks, 40 % with 0.3, and the ball covered 20 m 4.5 % sooner with the
-# same sideways miss (scripts/bench_kick_noise.py, 2000 cases).
+# the planner's TOLERANCE, 0.02). Under the server's kick noise (up to 0.1-0.2 m/cycle per full kick) the
+# exact plan went round the body in three kicks even where one kick gave 2.89 of the 3.0 wanted; replanned
+# each cycle, 53 % of two-kick shots took three kicks, 40 % with 0.3, and the ball covered 20 m 4.5 % sooner
+# with the same sideways miss (scripts/bench_kick_noise.py, 2000 cases).
 SHOT_TOLERANCE = 0.3
 
 
@@ -79,7 +79,7 @@ def kick_step(action: Action, x: float, y: float, vx: float, vy: float, body: fl
         want = math.atan2(THEIR_GOAL[1] - y, THEIR_GOAL[0] - x) * RAD
         d = normalize_angle(want - body)
         return ("(turn 0)" if abs(d) < 5.0 else f"(turn {round(d, 1):g})"), 0
-    tol = SHOT_TOLERANCE if action.kind == "shoot" else 0.02
+    tol = SHOT_TOLERANCE if action.kind == "shoot" else TOLERANCE
     plan = plan_kick(rel, ball_vel, body, action.direction, min(action.speed, kp.speed_max), kp,
                      player_vel=(vx, vy), max_kicks=1 if single else 3, tolerance=tol)
     if plan is None:  # not kickable after all: a plain full kick along the direction

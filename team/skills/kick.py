@@ -31,6 +31,7 @@ SAFETY = 0.08  # intermediate balls keep this distance from the collision circle
 _EPS = 1e-9
 _RINGS, _SECTORS = 6, 36  # grid of the 2-kick search (216 points)
 _RINGS3, _SECTORS3 = 3, 18  # coarser grid for the 3-kick pair search (54 x 54 pairs at most)
+TOLERANCE = 0.02  # m/cycle: a plan with fewer kicks wins when its velocity is within this of the wanted one
 
 
 class KickParams(NamedTuple):
@@ -269,7 +270,7 @@ def plan_kick(
     *,
     player_vel: tuple[float, float] = (0.0, 0.0),
     max_kicks: int = 3,
-    tolerance: float = 0.02,
+    tolerance: float = TOLERANCE,
     safety: float = SAFETY,
 ) -> KickPlan | None:
     """Plan of 1..max_kicks kicks giving the ball first-step velocity `speed` along `direction` (deg).
