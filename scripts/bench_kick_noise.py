@@ -19,7 +19,7 @@ import random
 import sys
 
 from team.geometry import DEG, RAD
-from team.skills.kick import KickParams, max_first_speed, plan_kick
+from team.skills.kick import KickParams, kick_rate, max_first_speed, plan_kick
 
 KP = KickParams()
 KICK_RAND = 0.1
@@ -33,7 +33,7 @@ def noisy_kick(rx: float, ry: float, bvx: float, bvy: float, body: float, power:
     dist = math.hypot(rx, ry)
     gap = dist - KP.collide_dist
     dir_diff = abs((math.atan2(ry, rx) * RAD - body + 180.0) % 360.0 - 180.0)
-    ep = power * KP.kick_power_rate * (1.0 - 0.25 * dir_diff / 180.0 - 0.25 * gap / KP.kickable_margin)
+    ep = power * kick_rate(rx, ry, body, KP)  # the planner's own rate (0 when not kickable)
     ax, ay = ep * math.cos((body + direction) * DEG), ep * math.sin((body + direction) * DEG)
     pos_rate = 0.5 + 0.25 * (dir_diff / 180.0 + gap / KP.kickable_margin)
     speed_rate = 0.5 + 0.5 * math.hypot(bvx, bvy) / (KP.speed_max * KP.ball_decay)

@@ -114,7 +114,7 @@ def goal_report(rcg: str | Path, side: str = "l") -> list[GoalRow]:
     return out
 
 
-def _rcgs(arg: str) -> list[Path]:
+def rcg_paths(arg: str) -> list[Path]:
     p = Path(arg)
     if p.is_dir():
         found = sorted(p.glob("*.rcg")) + sorted(p.glob("*.rcg.gz")) + sorted(p.glob("*/*.rcg"))
@@ -147,7 +147,7 @@ def main(argv: list[str] | None = None) -> int:
     args = ap.parse_args(argv)
     rows: list[GoalRow] = []
     try:
-        paths = [p for a in args.logs for p in _rcgs(a)]
+        paths = [p for a in args.logs for p in rcg_paths(a)]
         for path in paths:
             for r in goal_report(path, args.side):
                 rows.append(r)

@@ -111,7 +111,7 @@ def main(argv: list[str] | None = None) -> int:
     if a.lead < 0:
         ap.error(f"--lead must be >= 0, not {a.lead}")
     try:
-        paths = [p for arg in a.logs for p in gr._rcgs(arg)]
+        paths = [p for arg in a.logs for p in gr.rcg_paths(arg)]
     except FileNotFoundError as e:
         print(f"goalie_replay: {e}", file=sys.stderr)
         return 2
