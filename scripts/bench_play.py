@@ -158,14 +158,16 @@ def sbsp_team(out_dir: Path, conf: Path = TEAM_CONF) -> Path:
 
 
 def play_half(cycles: int, log_dir: Path, opponent: str, player_log_level: str = "WARNING",
-              timeout: float | None = None) -> Half:  # fmt: skip
+              timeout: float | None = None, beliefs: bool = False) -> Half:  # fmt: skip
     """One half and its figures; `player_log_level` INFO makes our players log every with-ball decision
-    (what scripts/calibrate_actions.py reads); `timeout` (s) ends a match that hangs."""
+    (what scripts/calibrate_actions.py reads); `timeout` (s) ends a match that hangs; `beliefs` makes our
+    players write belief logs (team.replay.belief) beside the rcg."""
     from team.match import OUR_START, run_match
     from team.replay.stats import match_stats
 
     ours = f"{OUR_START} --log-level {player_log_level}"
-    kw: dict[str, str] = {"left": ours}
+    left = f"{ours} --belief-dir {{log_dir}}" if beliefs else ours
+    kw: dict[str, str] = {"left": left}
     if opponent == "helios":
         kw["right"], kw["right_name"] = HELIOS, "HELIOS_base"
     elif opponent == "sbsp":
@@ -203,6 +205,8 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--half-timeout", type=float, default=None, metavar="S",
                    help="seconds before a half counts as hung (default 0.4 s a cycle + 60: synch halves on a "
                         "loaded machine ran past 0.15 s a cycle)")
+    p.add_argument("--beliefs", action="store_true",
+                   help="our players write belief logs (belief-<team>-<unum>.csv) into each half's log dir")
     args = p.parse_args(argv)
     if args.halves < 1 or args.cycles < 100:
         print("bench_play: --halves must be >= 1 and --cycles >= 100", file=sys.stderr)
@@ -223,7 +227,7 @@ def main(argv: list[str] | None = None) -> int:
         for i in range(args.halves):
             try:
                 h = play_half(args.cycles, root / f"half{i + 1}", args.opponent, args.player_log_level,
-                              timeout)
+                              timeout, args.beliefs)
             except MatchError as exc:
                 # one half that would not start (a player not ready in time on a loaded machine, session 11)
                 # must not throw away the halves already played: report it and go on

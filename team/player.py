@@ -244,7 +244,8 @@ class PlayerLoop:
         self._belief_time = t
         ball = w.ball
         if ball.known:
-            self.belief.write(t, w.x, w.y, w.body, ball.x, ball.y, w.ball_conf, stoppage=self._stoppage)
+            self.belief.write(t, w.x, w.y, w.body, ball.x, ball.y, w.ball_conf, stoppage=self._stoppage,
+                              ball_vx=ball.vx, ball_vy=ball.vy)
         else:
             self.belief.write(t, w.x, w.y, w.body, stoppage=self._stoppage)
 

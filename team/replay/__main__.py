@@ -155,15 +155,17 @@ def cmd_belief(args: argparse.Namespace, strict: bool) -> int:
     bins = list(reports[0].ball) if reports else []
     head = (f"{'player':>8}{'rows':>6}{'match':>6}{'self mean':>10}{'p95':>7}{'face mean':>10}{'p95':>7}"
             f"{'ball%':>6}")
-    head += "".join(f"{'ball ' + b:>14}" for b in bins)
+    head += "".join(f"{'ball ' + b:>14}" for b in bins) + f"{'vel <20':>12}"
     print(head)
     for r in reports:
         line = (f"{r.side + str(r.unum):>8}{r.rows:>6}{r.matched:>6}{_fmt(r.self_pos.mean):>10}"
                 f"{_fmt(r.self_pos.p95):>7}{_fmt(r.facing.mean):>10}{_fmt(r.facing.p95):>7}"
                 f"{_fmt(100 * r.ball_known):>6}")
         line += "".join(f"{_fmt(r.ball[b].mean) + '/' + _fmt(r.ball[b].p95):>14}" for b in bins)
+        line += f"{_fmt(r.ball_vel.mean) + '/' + _fmt(r.ball_vel.p95):>12}"
         print(line)
-    print("ball columns: mean/p95 error (m) by true distance to the ball")
+    print("ball columns: mean/p95 error (m) by true distance to the ball; vel: ball velocity (m/cycle), "
+          "ball within 20 m")
     return 0
 
 

@@ -1,11 +1,11 @@
 """Player belief logs (what a player thought, cycle by cycle) and their comparison with the rcg truth.
 
 Format: one CSV file per player, ``belief-<team>-<unum>.csv``, header line
-``cycle,stoppage,self_x,self_y,self_body,ball_x,ball_y,ball_conf``. All positions and the body angle are
-in ABSOLUTE field coordinates (the rcg's frame: +x towards the right goal, +y down, degrees clockwise);
-a right-side player converts its own frame with ``mirror=True``. ``stoppage`` counts repeated cycle
-numbers (0 for the first sense of a cycle), matching the rcg ``stime``. An unknown ball is NaN with
-``ball_conf`` 0.
+``cycle,stoppage,self_x,self_y,self_body,ball_x,ball_y,ball_conf,ball_vx,ball_vy``. All positions, the
+ball's velocity and the body angle are in ABSOLUTE field coordinates (the rcg's frame: +x towards the right
+goal, +y down, degrees clockwise); a right-side player converts its own frame with ``mirror=True``.
+``stoppage`` counts repeated cycle numbers (0 for the first sense of a cycle), matching the rcg ``stime``.
+An unknown ball is NaN with ``ball_conf`` 0. Rows are written after the cycle's decision: what it acted on.
 """
 
 from __future__ import annotations
@@ -20,11 +20,14 @@ import numpy as np
 
 from team.replay.rcg import GameLog, slot_index
 
-COLUMNS = ("cycle", "stoppage", "self_x", "self_y", "self_body", "ball_x", "ball_y", "ball_conf")
+COLUMNS = ("cycle", "stoppage", "self_x", "self_y", "self_body", "ball_x", "ball_y", "ball_conf", "ball_vx",
+           "ball_vy")
 HEADER = ",".join(COLUMNS)
 FILE_RE = re.compile(r"belief-(.+)-(\d+)\.csv$")
 #: Ball-distance bins (metres, from the player's true position to the true ball).
 BALL_BINS = ((0.0, 10.0), (10.0, 20.0), (20.0, 40.0), (40.0, math.inf))
+#: The ball's velocity error is taken where it decides saves and interceptions: ball this near (m).
+VEL_NEAR = 20.0
 
 
 def belief_path(directory: str | Path, team: str, unum: int) -> Path:
@@ -48,13 +51,14 @@ class BeliefWriter:
 
     def write(self, cycle: int, self_x: float, self_y: float, self_body: float,
               ball_x: float = math.nan, ball_y: float = math.nan, ball_conf: float = 0.0,
-              stoppage: int = 0) -> None:
+              stoppage: int = 0, ball_vx: float = math.nan, ball_vy: float = math.nan) -> None:
         """Record one cycle's beliefs (own frame when ``mirror``; converted to absolute here)."""
         if self.mirror:
             self_x, self_y, ball_x, ball_y = -self_x, -self_y, -ball_x, -ball_y
+            ball_vx, ball_vy = -ball_vx, -ball_vy
             self_body = self_body + 180.0 if self_body <= 0.0 else self_body - 180.0
         self._rows.append(f"{cycle},{stoppage},{self_x:.3f},{self_y:.3f},{self_body:.2f},"
-                          f"{ball_x:.3f},{ball_y:.3f},{ball_conf:.3f}\n")
+                          f"{ball_x:.3f},{ball_y:.3f},{ball_conf:.3f},{ball_vx:.4f},{ball_vy:.4f}\n")
         if len(self._rows) >= self.flush_every:
             self.flush()
 
@@ -80,7 +84,7 @@ class BeliefWriter:
 
 
 def read_belief(path: str | Path) -> np.ndarray:
-    """Rows (N, 8) of a belief file; raises ValueError naming file and line when malformed."""
+    """Rows (N, 10) of a belief file; raises ValueError naming file and line when malformed."""
     p = Path(path)
     rows = []
     with p.open(encoding="utf-8") as fh:
@@ -129,6 +133,7 @@ class BeliefReport:
     facing: ErrorStat
     ball_known: float
     ball: dict[str, ErrorStat] = field(default_factory=dict)
+    ball_vel: ErrorStat = field(default_factory=ErrorStat)  # m/cycle, known ball within VEL_NEAR
 
 
 class Truth:
@@ -143,12 +148,12 @@ class Truth:
             index[(f.time, f.stime)] = len(pos)
             pos.append(f.floats[:, 0:2])
             body.append(f.floats[:, 4])
-            ball.append(f.ball[:2])
+            ball.append(f.ball)
             self.team_l, self.team_r = f.team_l, f.team_r
         self.index = index
         self.pos = np.array(pos).reshape(-1, 22, 2)
         self.body = np.array(body).reshape(-1, 22)
-        self.ball = np.array(ball).reshape(-1, 2)
+        self.ball = np.array(ball).reshape(-1, 4)  # x, y, vx, vy
 
     def side_of(self, team: str) -> str | None:
         """'l'/'r' for a team name (or the literal side), None when it played in neither."""
@@ -177,7 +182,7 @@ def compare_belief(truth: Truth, path: str | Path) -> BeliefReport:
     true_pos = truth.pos[sel, slot]
     self_err = np.hypot(b[:, 2] - true_pos[:, 0], b[:, 3] - true_pos[:, 1])
     facing = np.abs((b[:, 4] - truth.body[sel, slot] + 180.0) % 360.0 - 180.0)
-    true_ball = truth.ball[sel]
+    true_ball = truth.ball[sel, :2]
     known = (b[:, 7] > 0) & np.isfinite(b[:, 5]) & np.isfinite(b[:, 6])
     ball_err = np.hypot(b[:, 5] - true_ball[:, 0], b[:, 6] - true_ball[:, 1])
     dist = np.hypot(true_ball[:, 0] - true_pos[:, 0], true_ball[:, 1] - true_pos[:, 1])
@@ -186,8 +191,11 @@ def compare_belief(truth: Truth, path: str | Path) -> BeliefReport:
         name = f"{lo:g}-{hi:g}" if math.isfinite(hi) else f"{lo:g}+"
         in_bin = known & (dist >= lo) & (dist < hi)
         bins[name] = ErrorStat.of(ball_err[in_bin])
+    vel_err = np.hypot(b[:, 8] - truth.ball[sel, 2], b[:, 9] - truth.ball[sel, 3])
+    near = known & (dist < VEL_NEAR) & np.isfinite(vel_err)
     return BeliefReport(team, side, unum, len(rows), int(ok.sum()), ErrorStat.of(self_err),
-                        ErrorStat.of(facing), float(known.mean()) if len(known) else math.nan, bins)
+                        ErrorStat.of(facing), float(known.mean()) if len(known) else math.nan, bins,
+                        ErrorStat.of(vel_err[near]))
 
 
 def compare_beliefs(game: GameLog, directory: str | Path) -> list[BeliefReport]:
@@ -208,4 +216,4 @@ def report_dict(r: BeliefReport) -> dict[str, Any]:
     return {"team": r.team, "side": r.side, "unum": r.unum, "rows": r.rows, "matched": r.matched,
             "self_pos": stat(r.self_pos), "facing": stat(r.facing),
             "ball_known": None if math.isnan(r.ball_known) else round(r.ball_known, 4),
-            "ball": {k: stat(v) for k, v in r.ball.items()}}
+            "ball": {k: stat(v) for k, v in r.ball.items()}, "ball_vel": stat(r.ball_vel)}
