@@ -514,8 +514,8 @@ class Agent:
             self._kick_pred_age = 0
         if log.isEnabledFor(logging.DEBUG):
             where = None if v.ball is None else f"({v.ball[0]:.1f}, {v.ball[1]:.1f})"
-            log.debug("%s %s pos (%.1f, %.1f) ball %s: %s %s", v.play_mode, self.unum, v.x, v.y, where,
-                      self.last_action, body_cmd)
+            log.debug("%s %s cycle %d pos (%.1f, %.1f) ball %s: %s %s", v.play_mode, self.unum, v.time, v.x,
+                      v.y, where, self.last_action, body_cmd)
         out = [body_cmd]
         neck = self._neck(v, body_after)
         if neck is not None:
