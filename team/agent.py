@@ -44,6 +44,12 @@ CIRCLE_CLEARANCE = 9.15 + 0.6  # m from (0,0) for the side that does not kick of
 SETPLAY_CLEARANCE = 9.15 + 0.6  # m from the ball at the other side's set plays
 FACE_TOLERANCE = 3.0  # deg: below this the body counts as facing the ball
 NECK_MIN, NECK_MAX = -89.9, 89.9  # inside the server limits of +-90 after rounding
+# Neck angles a player without the ball cycles through, one a cycle: a normal (120 deg) view then covers
+# body +-150 deg within three sees. The old sweep (+-60 a step, reversed before passing the limit) was stuck
+# at +-30: a player running to his place saw only his front while the ball lay behind him (helios halves:
+# searches of 10+ cycles with the ball within 15 m were half of all search cycles).
+SEARCH_NECKS = (0.0, NECK_MAX, NECK_MIN)
+SEARCH_BODY_TURN = 30.0  # deg: a body turning this much a cycle does the search sweep alone (neck ahead)
 VIEW_HALF = {"narrow": 30.0, "normal": 60.0, "wide": 90.0}  # half view angle (deg), synch-see widths
 WATCH_MARGIN = 5.0  # deg kept inside the view cone's edge for the ball and a marker's man
 WATCH_BALL_DIST = 8.0  # m: nearer than this a marker only watches the ball
@@ -349,7 +355,7 @@ class Agent:
         self._cache_key: tuple[int, float, float] | None = None
         self._cache_target = (0.0, 0.0)
         self._cache_all: Any = None
-        self._scan = 1.0  # neck sweep direction while the ball is unknown
+        self._scan = 0  # step of the neck's search pattern while the ball is unknown (SEARCH_NECKS)
         self._moves_pending = 0  # cycles to wait for a sent move to show up in the world model
         self.last_ball = (0.0, 0.0)
         self._mode = ""
@@ -417,11 +423,11 @@ class Agent:
     def _neck(self, v: View, body_after: float) -> str | None:
         """``(turn_neck A)`` pointing the head at the ball (sweeping when unknown); None if aligned."""
         if v.ball is None:
-            want = v.neck + 60.0 * self._scan
-            if want > NECK_MAX or want < NECK_MIN:
-                self._scan = -self._scan
-                want = v.neck + 60.0 * self._scan
-            want = clamp(want, NECK_MIN, NECK_MAX)
+            if abs(normalize_angle(body_after - v.body)) >= SEARCH_BODY_TURN:
+                want = 0.0  # the body sweeps (a view width a see); a moving neck as well would alias with it
+            else:
+                want = SEARCH_NECKS[self._scan % len(SEARCH_NECKS)]
+                self._scan += 1
         else:
             bx, by = v.ball[0] + v.ball_vel[0], v.ball[1] + v.ball_vel[1]
             ang = math.atan2(by - v.y - v.vy, bx - v.x - v.vx) * RAD

@@ -297,3 +297,37 @@ def test_exactly_one_body_command_and_legal_arguments(
             assert 0.0 <= a[0] <= 100.0 and -180.0 <= a[1] <= 180.0
         elif n == "move":
             assert mode in ("before_kick_off", "goal_l_1") and a[0] < 0.0
+
+
+def _search_heads(agent: Agent, x: float, y: float, cycles: int = 12) -> list[float]:
+    """Head directions at the sees (every 2 cycles, a normal view) of a player standing at (x, y) without
+    the ball; turns and neck turns applied as the server does at speed 0 (turn moment = angle)."""
+    body, neck, heads = 0.0, 0.0, []
+    for c in range(cycles):
+        if c % 2 == 0:
+            heads.append(body + neck)
+        cmds = agent.decide_view(view(x=x, y=y, body=body, neck=neck, ball=None, view_width="normal",
+                                      ball_seen_ago=5 + c))
+        for cmd in cmds:
+            if cmd.startswith("(turn "):
+                body = (body + args(cmd)[0] + 180.0) % 360.0 - 180.0
+            elif cmd.startswith("(turn_neck"):
+                neck = max(-90.0, min(90.0, neck + args(cmd)[0]))
+    return heads
+
+
+def _seen(heads: list[float], direction: float, half: float = 60.0) -> bool:
+    return any(abs((direction - h + 180.0) % 360.0 - 180.0) <= half for h in heads)
+
+
+# unum 2's place, the ball unknown, is HOME[1] = (-35, -12): on it he turns on the spot, far from it he runs
+@pytest.mark.parametrize(("x", "y"), [(-35.0, -12.0), (0.0, 0.0)])
+def test_ball_search_looks_all_round(x: float, y: float) -> None:
+    """A lost ball is looked for all round: on the spot the whole circle within six sees, while running to
+    his place at least body +-150 deg (the old neck sweep stuck at +-30 left the player blind behind +-90)."""
+    agent = make_agent(2, positioning_only=False)
+    heads = _search_heads(agent, x, y)
+    running = x == 0.0
+    want = range(-150, 151, 10) if running else range(-180, 180, 10)
+    blind = [d for d in want if not _seen(heads, float(d))]
+    assert not blind, f"never looked towards {blind} (heads {heads})"
