@@ -1,12 +1,16 @@
-"""Our goalie's guard policy replayed on the real ball of the goals we conceded: from his real state LEAD
+"""Our goalie's guard policy replayed on the real ball of the shots against us: from his real state LEAD
 cycles before each shot, his own `goalie.guard_step` moves (noise-free body model, the ball as the rcg has it)
 up to the kick; then, seen one cycle late, could `block_dash` stop the shot? Printed beside the same question
 for his real state at the kick, and for a goalie at rest on the guard point.
 
-Session 14 found with it that the policy played noise-free ends in a state that stops about 1 in 6 of helios'
-goals while his real state stopped none: the gap lies outside the policy (perception, noise, timing).
+By default the shots are the goals conceded (goal_report). Goals are the shots his real state did NOT stop,
+so on them "real state: 0" is selection, not evidence: `--all-shots` replays every shot on target
+(team.replay.stats, any outcome) and splits the verdicts by outcome. `--beliefs` reads the goalie's belief
+log (belief-<team>-1.csv beside the rcg, bench_play --beliefs) and prints what he believed in the cycles
+before each shot against the rcg's truth: his position, the ball, its velocity, the guard point, and the
+cycle his belief first shows the shot on target.
 
-Usage: python scripts/goalie_replay.py DIR_OR_RCG [...] [--lead N] [--side l|r]
+Usage: python scripts/goalie_replay.py DIR_OR_RCG [...] [--lead N] [--side l|r] [--all-shots] [--beliefs]
 """
 
 from __future__ import annotations
@@ -14,9 +18,11 @@ from __future__ import annotations
 import argparse
 import math
 import sys
-from collections import Counter
+from collections import Counter, defaultdict
 from collections.abc import Callable
 from pathlib import Path
+
+import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
@@ -27,7 +33,9 @@ from team.agent import predict_ball
 from team.behaviors import goalie as gk
 from team.body import DEFAULT_BODY, step_dash, turn_actual
 from team.geometry import RAD, normalize_angle
+from team.replay.belief import read_belief
 from team.replay.rcg import LogError, ShowFrame, read_rcg, slot_index
+from team.replay.stats import match_stats
 
 State = tuple[float, float, float, float, float]  # x, y, vx, vy, body (our frame)
 Step = Callable[..., "str | None"]
@@ -102,11 +110,68 @@ def replay(frames: dict[int, ShowFrame], shot_time: int, side: str, lead: int, s
     return sim, real, rest
 
 
+def shots_against(rcg: Path, side: str, all_shots: bool) -> list[tuple[int, str]]:
+    """(kick time, outcome) of the shots against ``side``: the goals conceded (goal_report's kick times), or
+    with ``all_shots`` every shot on target of the other side (team.replay.stats, any outcome)."""
+    if not all_shots:
+        return [(r.shot_time, "goal") for r in gr.goal_report(rcg, side)]
+    other = "r" if side == "l" else "l"
+    return [(s.time, s.outcome) for s in match_stats(rcg, None, strict=False).shot_list if s.side == other]
+
+
+#: Belief-against-truth figures per cycle before (negative) or after the kick (`perception`).
+PERCEPTION = ("self", "ball", "ball_vel", "guard_point")
+
+
+def perception(frames: dict[int, ShowFrame], belief: dict[int, np.ndarray], shot_time: int, side: str,
+               lead: int) -> tuple[dict[int, dict[str, float]], int | None] | None:
+    """The goalie's belief errors (m, m, m/cycle, m) for each cycle shot_time - lead .. shot_time, and the
+    first cycle (relative to the kick, 0..3) whose believed ball and velocity make a shot on target (None:
+    not within 3 cycles). Belief rows are absolute (the rcg's frame); None when rows or frames are missing."""
+    span = range(shot_time - lead, shot_time + 4)
+    if any(t not in frames or t not in belief for t in span):
+        return None
+    m = 1.0 if side == "l" else -1.0
+    slot = slot_index(side, 1)
+    out: dict[int, dict[str, float]] = {}
+    for t in range(shot_time - lead, shot_time + 1):
+        f, r = frames[t], belief[t]
+        k = f.player(slot)
+        tb = f.ball
+        true_gp = gk.guard_point(predict_ball((m * tb[0], m * tb[1]), (m * tb[2], m * tb[3])))
+        bel_gp = gk.guard_point(predict_ball((m * r[5], m * r[6]), (m * r[8], m * r[9])))
+        out[t - shot_time] = {
+            "self": math.hypot(r[2] - k.x, r[3] - k.y),
+            "ball": math.hypot(r[5] - tb[0], r[6] - tb[1]),
+            "ball_vel": math.hypot(r[8] - tb[2], r[9] - tb[3]),
+            "guard_point": math.hypot(true_gp[0] - bel_gp[0], true_gp[1] - bel_gp[1]),
+        }
+    seen = None
+    for t in range(shot_time, shot_time + 4):
+        r = belief[t]
+        if gk.shot_path((m * r[5], m * r[6]), (m * r[8], m * r[9])):
+            seen = t - shot_time
+            break
+    return out, seen
+
+
+def _belief_rows(rcg: Path) -> dict[int, np.ndarray] | None:
+    """The goalie's belief rows by cycle (first sense of a cycle) from the belief log beside ``rcg``."""
+    files = sorted(rcg.parent.glob("belief-*-1.csv"))
+    if not files:
+        return None
+    return {int(r[0]): r for r in read_belief(files[0]) if r[1] == 0}
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("logs", nargs="+", metavar="DIR_OR_RCG")
     ap.add_argument("--lead", type=int, default=12, help="cycles before the shot the replay starts (12)")
     ap.add_argument("--side", choices=("l", "r"), default="l", help="our side in the logs (default l)")
+    ap.add_argument("--all-shots", action="store_true",
+                    help="every shot on target against us (any outcome), not only the goals")
+    ap.add_argument("--beliefs", action="store_true",
+                    help="compare the goalie's belief log (belief-<team>-1.csv by the rcg) with the truth")
     a = ap.parse_args(argv)
     if a.lead < 0:
         ap.error(f"--lead must be >= 0, not {a.lead}")
@@ -116,24 +181,53 @@ def main(argv: list[str] | None = None) -> int:
         print(f"goalie_replay: {e}", file=sys.stderr)
         return 2
     kinds: Counter = Counter()
-    n = sim = real = rest = 0
+    verdicts: dict[str, Counter] = defaultdict(Counter)
+    errors: dict[int, dict[str, list[float]]] = defaultdict(lambda: defaultdict(list))
+    seen_at: Counter = Counter()
+    no_belief = 0
     for i, path in enumerate(paths, 1):
         print(f"reading {i}/{len(paths)}: {path}", file=sys.stderr)
         try:
             frames = {f.time: f for f in read_rcg(path, strict=False) if not f.stime}
-            rows = gr.goal_report(path, a.side)
-        except (LogError, OSError) as e:
+            shots = shots_against(path, a.side, a.all_shots)
+            belief = _belief_rows(path) if a.beliefs else None
+        except (LogError, OSError, ValueError) as e:
             print(f"goalie_replay: {path}: {e}", file=sys.stderr)
             return 2
-        for r in rows:
-            res = replay(frames, r.shot_time, a.side, a.lead, kinds=kinds)
-            if res is not None:
-                n += 1
-                sim, real, rest = sim + res[0], real + res[1], rest + res[2]
+        no_belief += a.beliefs and belief is None
+        for shot_time, outcome in shots:
+            res = replay(frames, shot_time, a.side, a.lead, kinds=kinds)
+            if res is None:
+                continue
+            v = verdicts[outcome]
+            v["n"] += 1
+            v["policy"], v["real"], v["rest"] = v["policy"] + res[0], v["real"] + res[1], v["rest"] + res[2]
+            seen = perception(frames, belief, shot_time, a.side, a.lead) if belief else None
+            if seen is not None:
+                for lag, errs in seen[0].items():
+                    for name, value in errs.items():
+                        errors[lag][name].append(value)
+                seen_at["never" if seen[1] is None else str(seen[1])] += 1
     total = sum(kinds.values()) or 1
-    print(f"{n} conceded shots replayed from {a.lead} cycles before the kick; stoppable seen one cycle late: "
-          f"policy noise-free {sim}, real state {real}, at rest on the guard point {rest}; the policy's "
-          f"commands: " + ", ".join(f"{k} {100 * v / total:.0f} %" for k, v in kinds.most_common()))
+    what = "shots on target" if a.all_shots else "conceded shots"
+    n = sum(v["n"] for v in verdicts.values())
+    print(f"{n} {what} replayed from {a.lead} cycles before the kick; stoppable seen one cycle late (policy "
+          f"noise-free / real state / at rest on the guard point), by outcome:")
+    for outcome, v in sorted(verdicts.items(), key=lambda kv: -kv[1]["n"]):
+        print(f"  {outcome:>9}: {v['n']:4d} shots  {v['policy']:4d} / {v['real']:4d} / {v['rest']:4d}")
+    cmds = ", ".join(f"{k} {100 * c / total:.0f} %" for k, c in kinds.most_common())
+    print(f"the policy's commands: {cmds}")
+    if a.beliefs:
+        if no_belief:
+            print(f"{no_belief} log(s) without a goalie belief file (run bench_play --beliefs)")
+        if errors:
+            print("goalie's belief against the truth, median over the shots (self / ball m, ball velocity "
+                  "m/cycle, guard point m):")
+            for lag in sorted(errors):
+                print(f"  cycle {lag:+3d}: " + "  ".join(f"{name} {np.median(errors[lag][name]):.2f}"
+                                                        for name in PERCEPTION))
+            print("first cycle his belief shows the shot on target (0 = the first cycle the ball flies): "
+                  + ", ".join(f"{k}: {c}" for k, c in sorted(seen_at.items())))
     return 0
 
 

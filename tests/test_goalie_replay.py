@@ -48,3 +48,46 @@ def test_cli_errors_are_one_line(tmp_path: Path, capsys: pytest.CaptureFixture[s
     with pytest.raises(SystemExit):
         rp.main(["--lead", "-3", str(tmp_path)])
     assert "--lead must be >= 0" in capsys.readouterr().err
+
+
+def test_all_shots_and_a_perfect_belief(shared_dir: Path, tmp_path: Path,
+                                        capsys: pytest.CaptureFixture[str]) -> None:
+    """--all-shots replays every shot on target of the other side (team.replay.stats, an independent
+    count) and --beliefs, given a belief log written from the rcg's own truth, finds zero errors and sees each
+    shot in the first cycle that the truth's shot_path does."""
+    from team.replay.belief import BeliefWriter
+    from team.replay.rcg import slot_index
+    from team.replay.stats import match_stats
+
+    rp = load_script("goalie_replay")
+    src = _rcg(shared_dir)
+    rcg = tmp_path / src.name
+    rcg.symlink_to(src)
+    frames = {f.time: f for f in read_rcg(src, strict=False) if not f.stime}
+    with BeliefWriter(tmp_path, "Truth", 1) as w:
+        for t in sorted(frames):
+            f = frames[t]
+            k = f.player(slot_index("l", 1))
+            w.write(t, k.x, k.y, k.body, f.ball[0], f.ball[1], 1.0, ball_vx=f.ball[2], ball_vy=f.ball[3])
+    shots = rp.shots_against(rcg, "l", all_shots=True)
+    stats = [s for s in match_stats(src, None, strict=False).shot_list if s.side == "r"]
+    assert shots and [t for t, _ in shots] == [s.time for s in stats]
+    belief = rp._belief_rows(rcg)
+    checked = 0
+    for t, _ in shots:
+        got = rp.perception(frames, belief, t, "l", 5)
+        if got is None:
+            continue
+        checked += 1
+        errs, seen = got
+        # the belief file rounds to 3 decimals (velocity 4): errors are rounding only
+        assert all(v < 0.01 for e in errs.values() for v in e.values())
+        first = next((d for d in range(4) if rp.gk.shot_path(frames[t + d].ball[:2], frames[t + d].ball[2:])),
+                     None)
+        assert seen == first
+    assert checked > 0
+    assert rp.main([str(rcg), "--all-shots", "--beliefs", "--lead", "5"]) == 0
+    out = capsys.readouterr().out
+    replayed = sum(rp.replay(frames, t, "l", 5) is not None for t, _ in shots)
+    assert f"{replayed} shots on target replayed" in out
+    assert "first cycle his belief shows the shot on target (0 = the first cycle the ball flies): " in out
