@@ -50,6 +50,7 @@ NECK_MIN, NECK_MAX = -89.9, 89.9  # inside the server limits of +-90 after round
 # searches of 10+ cycles with the ball within 15 m were half of all search cycles).
 SEARCH_NECKS = (0.0, NECK_MAX, NECK_MIN)
 SEARCH_BODY_TURN = 30.0  # deg: a body turning this much a cycle does the search sweep alone (neck ahead)
+SEARCH_RUN = 4  # cycles a player without the ball runs to his place before turning round to look for it
 VIEW_HALF = {"narrow": 30.0, "normal": 60.0, "wide": 90.0}  # half view angle (deg), synch-see widths
 WATCH_MARGIN = 5.0  # deg kept inside the view cone's edge for the ball and a marker's man
 WATCH_BALL_DIST = 8.0  # m: nearer than this a marker only watches the ball
@@ -141,6 +142,7 @@ class View(NamedTuple):
     mate_types: Mapping[int, int] | None = None  # teammates' type ids by unum (change_player_type)
     time: int = 0  # game time (cycle) of this view
     mate_kick_time: int = -1  # cycle of the latest kick a teammate announced (team.world.last_kick)
+    frozen: int = 0  # cycles our body stays frozen (after a tackle or a charged foul: turns and dashes void)
 
 
 UNKNOWN_NEAR = 4.0  # m: unnamed players this near count as opponents (see _opponents_of)
@@ -173,7 +175,7 @@ def view_of(world: Any) -> View:
         _infos(world.teammates, mates), _infos(_opponents_of(world)), world.view_width, world.ball_seen_ago,
         float(getattr(world, "capacity", 1e9)), _half_left(world),
         getattr(world, "type_params", None), int(getattr(world.me, "type_id", 0)), mates,
-        int(world.time), int(getattr(world, "mate_kick_time", -1)),
+        int(world.time), int(getattr(world, "mate_kick_time", -1)), int(getattr(world.me, "frozen", 0)),
     )  # fmt: skip
 
 
@@ -356,6 +358,7 @@ class Agent:
         self._cache_target = (0.0, 0.0)
         self._cache_all: Any = None
         self._scan = 0  # step of the neck's search pattern while the ball is unknown (SEARCH_NECKS)
+        self._searching = 0  # cycles in a row without the ball (search)
         self._moves_pending = 0  # cycles to wait for a sent move to show up in the world model
         self.last_ball = (0.0, 0.0)
         self._mode = ""
@@ -461,7 +464,7 @@ class Agent:
         return None if want == v.view_width else f"(change_view {want})"
 
     def _body_after(self, v: View, cmd: str) -> float:
-        if cmd.startswith("(turn "):
+        if cmd.startswith("(turn ") and not v.frozen:
             moment = float(cmd[6:-1])
             return normalize_angle(v.body + moment / (1.0 + self._p.inertia_moment * math.hypot(v.vx, v.vy)))
         return v.body
@@ -675,12 +678,16 @@ class Agent:
             dist = math.hypot(v.x, v.y)
             v = v._replace(ball=ball, ball_vel=(0.0, 0.0))
         if not known:
-            # ball lost: turn on the spot (the neck scans as well) unless far from our place
+            # ball lost: turn on the spot (the neck scans as well) unless far from our place; running there,
+            # the neck sees body +-150 deg only, so after SEARCH_RUN cycles he turns round (a ball behind
+            # him stayed unseen for 10+ cycles while he ran away from it)
             self.last_action = "search"
+            self._searching += 1
             tx, ty = self.target(sit.resolve(self.formations, "normal"), ball)
-            if math.hypot(tx - v.x, ty - v.y) > 5.0:
+            if math.hypot(tx - v.x, ty - v.y) > 5.0 and self._searching <= SEARCH_RUN:
                 return self._go_or_face(v, tx, ty, ball, "search")
             return "(turn 60)"
+        self._searching = 0
         if kind == "pause":
             ours_next = bool(ours) if base == "goalie_catch_ball" else not ours
             return self._positioning(v, ball, base, ours, our_ball=ours_next)

@@ -196,6 +196,23 @@ def test_view_of_reads_the_world_model() -> None:
     w.ball.last_seen = 0
     assert view_of(w).ball == (3.0, -2.0)
     assert make_agent(5).decide(w)  # the whole path from a real world model
+    assert view_of(w).frozen == 0
+
+
+@pytest.mark.parametrize(("tackle", "foul", "frozen"), [(9, 0, 9), (0, 4, 4), (2, 5, 5), (0, 0, 0)])
+def test_view_of_reads_the_frozen_cycles_of_a_sense_body(tackle: int, foul: int, frozen: int) -> None:
+    """The cycles a tackle (tackle expires) or a charged foul (foul charged) freeze the body reach the View"""
+    from team.parse import parse
+    from team.world.world_model import WorldModel
+
+    w = WorldModel("DelaunayFC", side="l", unum=5)
+    w.update_sense_body(parse(
+        "(sense_body 12 (view_mode high normal) (stamina 7000 1 120000) (speed 0 0) (head_angle 0) (kick 0)"
+        " (dash 0) (turn 0) (say 0) (turn_neck 0) (catch 0) (move 0) (change_view 0) (change_focus 0)"
+        " (arm (movable 0) (expires 0) (target 0 0) (count 0)) (focus (target none) (count 0))"
+        f" (tackle (expires {tackle}) (count 1)) (collision none) (foul (charged {foul}) (card none))"
+        " (focus_point 0 0))"))
+    assert view_of(w).frozen == frozen
 
 
 # ---------------------------------------------------------------------------------------------------
@@ -299,35 +316,43 @@ def test_exactly_one_body_command_and_legal_arguments(
             assert mode in ("before_kick_off", "goal_l_1") and a[0] < 0.0
 
 
-def _search_heads(agent: Agent, x: float, y: float, cycles: int = 12) -> list[float]:
+def _search_heads(agent: Agent, x: float, y: float, cycles: int = 12, frozen: int = 0) -> list[float]:
     """Head directions at the sees (every 2 cycles, a normal view) of a player standing at (x, y) without
-    the ball; turns and neck turns applied as the server does at speed 0 (turn moment = angle)."""
+    the ball; turns and neck turns applied as the server does at speed 0 (turn moment = angle); a frozen
+    body (after a tackle) ignores turns."""
     body, neck, heads = 0.0, 0.0, []
     for c in range(cycles):
         if c % 2 == 0:
             heads.append(body + neck)
         cmds = agent.decide_view(view(x=x, y=y, body=body, neck=neck, ball=None, view_width="normal",
-                                      ball_seen_ago=5 + c))
+                                      ball_seen_ago=5 + c, frozen=frozen))
         for cmd in cmds:
-            if cmd.startswith("(turn "):
+            if cmd.startswith("(turn ") and not frozen:
                 body = (body + args(cmd)[0] + 180.0) % 360.0 - 180.0
             elif cmd.startswith("(turn_neck"):
                 neck = max(-90.0, min(90.0, neck + args(cmd)[0]))
     return heads
 
 
-def _seen(heads: list[float], direction: float, half: float = 60.0) -> bool:
-    return any(abs((direction - h + 180.0) % 360.0 - 180.0) <= half for h in heads)
+def _blind(heads: list[float], directions: range, half: float = 60.0) -> list[int]:
+    return [d for d in directions
+            if not any(abs((d - h + 180.0) % 360.0 - 180.0) <= half for h in heads)]
 
 
 # unum 2's place, the ball unknown, is HOME[1] = (-35, -12): on it he turns on the spot, far from it he runs
 @pytest.mark.parametrize(("x", "y"), [(-35.0, -12.0), (0.0, 0.0)])
 def test_ball_search_looks_all_round(x: float, y: float) -> None:
-    """A lost ball is looked for all round: on the spot the whole circle within six sees, while running to
-    his place at least body +-150 deg (the old neck sweep stuck at +-30 left the player blind behind +-90)."""
-    agent = make_agent(2, positioning_only=False)
-    heads = _search_heads(agent, x, y)
-    running = x == 0.0
-    want = range(-150, 151, 10) if running else range(-180, 180, 10)
-    blind = [d for d in want if not _seen(heads, float(d))]
+    """A lost ball is looked for all round within six sees, on his place (the body turns) or far from it
+    (he runs there, the neck sweeping body +-150 deg, then turns round): the old neck sweep stuck at +-30
+    and a runner never looked behind him."""
+    heads = _search_heads(make_agent(2, positioning_only=False), x, y)
+    blind = _blind(heads, range(-180, 180, 10))
+    assert not blind, f"never looked towards {blind} (heads {heads})"
+
+
+def test_ball_search_of_a_frozen_player_uses_the_neck() -> None:
+    """Frozen after a tackle, his turns are void: the neck alone sweeps body +-150 deg in four sees (it
+    stood at 0 while the body 'turned')."""
+    heads = _search_heads(make_agent(2, positioning_only=False), -35.0, -12.0, cycles=8, frozen=10)
+    blind = _blind(heads, range(-145, 146, 5))  # the neck's limit 89.9 + the view's half 60
     assert not blind, f"never looked towards {blind} (heads {heads})"

@@ -30,6 +30,7 @@ class SelfModel:
         "collision",
         "counts",
         "effort",
+        "frozen",
         "goalie",
         "moved_at",
         "neck",
@@ -68,6 +69,7 @@ class SelfModel:
         self.pending: dict[str, tuple[float, ...]] = {}
         self.moved_at = -1
         self.collision = False
+        self.frozen = 0  # cycles the body stays frozen after a tackle or a charged foul (sense_body)
 
     @property
     def head(self) -> float:
@@ -89,6 +91,7 @@ class SelfModel:
         p = self.params
         prev_speed = math.hypot(self.vx, self.vy)
         counts = (sb.turn_count, sb.turn_neck_count, sb.move_count, sb.dash_count)
+        self.frozen = max(sb.tackle_expires, sb.foul_charged)
         old = self.counts
         self.counts = counts
         pend = self.pending
