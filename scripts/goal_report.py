@@ -115,15 +115,27 @@ def goal_report(rcg: str | Path, side: str = "l") -> list[GoalRow]:
 
 
 def rcg_paths(arg: str) -> list[Path]:
+    """The game logs an argument names: the file itself, or a directory's .rcg files (and one level down;
+    an aborted half's dangling incomplete.rcg link is left out)."""
     p = Path(arg)
     if p.is_dir():
         found = sorted(p.glob("*.rcg")) + sorted(p.glob("*.rcg.gz")) + sorted(p.glob("*/*.rcg"))
+        found = [q for q in found if q.is_file()]
         if not found:
             raise FileNotFoundError(f"{arg}: no .rcg in this directory or its subdirectories")
         return found
     if not p.is_file():
         raise FileNotFoundError(f"{arg}: no such file or directory")
     return [p]
+
+
+def all_rcg_paths(args: list[str], script: str) -> list[Path] | None:
+    """rcg_paths of every argument; None after printing the one-line error (``script: ...``) to stderr."""
+    try:
+        return [p for a in args for p in rcg_paths(a)]
+    except FileNotFoundError as e:
+        print(f"{script}: {e}", file=sys.stderr)
+        return None
 
 
 def _yes(flag: bool) -> str:

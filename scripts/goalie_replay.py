@@ -175,10 +175,8 @@ def main(argv: list[str] | None = None) -> int:
     a = ap.parse_args(argv)
     if a.lead < 0:
         ap.error(f"--lead must be >= 0, not {a.lead}")
-    try:
-        paths = [p for arg in a.logs for p in gr.rcg_paths(arg)]
-    except FileNotFoundError as e:
-        print(f"goalie_replay: {e}", file=sys.stderr)
+    paths = gr.all_rcg_paths(a.logs, "goalie_replay")
+    if paths is None:
         return 2
     kinds: Counter = Counter()
     verdicts: dict[str, Counter] = defaultdict(Counter)

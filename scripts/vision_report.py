@@ -110,10 +110,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--side", choices=("l", "r"), default="l", help="our side in the logs (default l)")
     ap.add_argument("--team", default="DelaunayFC", help="our team name: DEBUG logs are <team>-<unum>.log")
     a = ap.parse_args(argv)
-    try:
-        paths = [p for arg in a.logs for p in gr.rcg_paths(arg)]
-    except FileNotFoundError as e:
-        print(f"vision_report: {e}", file=sys.stderr)
+    paths = gr.all_rcg_paths(a.logs, "vision_report")
+    if paths is None:
         return 2
     total: Counter = Counter()
     inside: Counter = Counter()
