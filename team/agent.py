@@ -479,6 +479,8 @@ class Agent:
         self._cycle += 1
         self._watch = None
         v = self._with_own_kick(v)
+        if v.ball is not None:
+            self._searching = 0
         if self._catch_ban > 0:
             self._catch_ban -= 1
         ball = v.ball if v.ball is not None else self.last_ball
@@ -687,7 +689,6 @@ class Agent:
             if math.hypot(tx - v.x, ty - v.y) > 5.0 and self._searching <= SEARCH_RUN:
                 return self._go_or_face(v, tx, ty, ball, "search")
             return "(turn 60)"
-        self._searching = 0
         if kind == "pause":
             ours_next = bool(ours) if base == "goalie_catch_ball" else not ours
             return self._positioning(v, ball, base, ours, our_ball=ours_next)
