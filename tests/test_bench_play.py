@@ -111,14 +111,18 @@ def test_a_half_that_fails_to_start_is_skipped_and_the_others_are_counted(monkey
     bp = _bench_play()
     played = iter([bp.Half(ours=1, theirs=0, shots=2), None, bp.Half(ours=0, theirs=3, their_shots=4)])
 
-    def fake_half(cycles, log_dir, opponent, level, timeout):
+    beliefs = []
+
+    def fake_half(cycles, log_dir, opponent, level, timeout, belief_logs):
+        beliefs.append(belief_logs)
         h = next(played)
         if h is None:
             raise MatchError("left team DelaunayFC exited: team start: player 1: no 'ready' within 180 s")
         return h
 
     monkeypatch.setattr(bp, "play_half", fake_half)
-    assert bp.main(["--halves", "3"]) == 1
+    assert bp.main(["--halves", "3", "--beliefs"]) == 1
+    assert beliefs == [True, True, True]  # --beliefs reaches every half
     out, err = capsys.readouterr()
     assert err.strip().splitlines() == [
         "bench_play: half 2: left team DelaunayFC exited: team start: player 1: no 'ready' within 180 s "
