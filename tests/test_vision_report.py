@@ -66,3 +66,22 @@ def test_cli(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     assert vr.main([str(tmp_path / "none")]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "none" in err[-1]
+
+
+def test_the_debug_pattern_reads_the_agents_own_line(caplog: pytest.LogCaptureFixture) -> None:
+    """vision_report parses team.agent's DEBUG line: a searching agent's real log line is found (the
+    pattern and the agent's format string live in two files)."""
+    import logging
+
+    from team.agent import Agent, View
+
+    class Still:
+        def positions(self, ball: tuple[float, float]) -> list[tuple[float, float]]:
+            return [(-35.0, -12.0)] * 11
+
+    vr = load_script("vision_report")
+    agent = Agent({"before_kick_off": Still(), "normal": Still()}, unum=2, positioning_only=False)
+    with caplog.at_level(logging.DEBUG, logger="team.agent"):
+        agent.decide_view(View("play_on", "l", -35.0, -12.0, 0.0, 0.0, 0.0, 0.0, None, (0.0, 0.0), time=77))
+    lines = [f"x DEBUG team.agent: {r.getMessage()}" for r in caplog.records if r.name == "team.agent"]
+    assert vr.search_cycles(lines) == [77]
