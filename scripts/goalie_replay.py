@@ -33,7 +33,7 @@ from team.agent import predict_ball
 from team.behaviors import goalie as gk
 from team.body import DEFAULT_BODY, step_dash, turn_actual
 from team.geometry import RAD, normalize_angle
-from team.replay.belief import read_belief
+from team.replay.belief import belief_path, read_belief
 from team.replay.rcg import LogError, ShowFrame, read_rcg, slot_index
 from team.replay.stats import match_stats
 
@@ -155,10 +155,13 @@ def perception(frames: dict[int, ShowFrame], belief: dict[int, np.ndarray], shot
     return out, seen
 
 
-def _belief_rows(rcg: Path) -> dict[int, np.ndarray] | None:
-    """The goalie's belief rows by cycle (first sense of a cycle) from the belief log beside ``rcg``."""
-    files = sorted(rcg.parent.glob("belief-*-1.csv"))
-    if not files:
+def _belief_rows(rcg: Path, team: str | None = None) -> dict[int, np.ndarray] | None:
+    """The goalie's belief rows by cycle (first sense of a cycle) from the belief log beside ``rcg``: the
+    file of ``team`` (our side's name), else the only goalie file there; None when absent or ambiguous (a
+    self-play log dir holds both teams' goalies)."""
+    own = belief_path(rcg.parent, team, 1) if team else None
+    files = [own] if own is not None and own.exists() else sorted(rcg.parent.glob("belief-*-1.csv"))
+    if len(files) != 1:
         return None
     return {int(r[0]): r for r in read_belief(files[0]) if r[1] == 0}
 
@@ -188,7 +191,9 @@ def main(argv: list[str] | None = None) -> int:
         try:
             frames = {f.time: f for f in read_rcg(path, strict=False) if not f.stime}
             shots = shots_against(path, a.side, a.all_shots)
-            belief = _belief_rows(path) if a.beliefs else None
+            first = next(iter(frames.values()), None)
+            team = None if first is None else (first.team_l if a.side == "l" else first.team_r)
+            belief = _belief_rows(path, team) if a.beliefs else None
         except (LogError, OSError, ValueError) as e:
             print(f"goalie_replay: {path}: {e}", file=sys.stderr)
             return 2

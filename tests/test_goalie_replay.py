@@ -91,3 +91,13 @@ def test_all_shots_and_a_perfect_belief(shared_dir: Path, tmp_path: Path,
     replayed = sum(rp.replay(frames, t, "l", 5) is not None for t, _ in shots)
     assert f"{replayed} shots on target replayed" in out
     assert "first cycle his belief shows the shot on target (0 = the first cycle the ball flies): " in out
+    # a second goalie's file beside it (a self-play dir): the team's own is taken, no name means ambiguous
+    with BeliefWriter(tmp_path, "Other", 1) as w:
+        w.write(min(frames), 0.0, 0.0, 0.0, 0.0, 0.0, 1.0)
+    assert _same_rows(rp._belief_rows(rcg, "Truth"), belief)
+    assert len(rp._belief_rows(rcg, "Other")) == 1
+    assert rp._belief_rows(rcg) is None
+
+
+def _same_rows(a: dict | None, b: dict | None) -> bool:
+    return a is not None and b is not None and a.keys() == b.keys() and all((a[k] == b[k]).all() for k in a)
