@@ -59,7 +59,7 @@ def main(argv: list[str] | None = None) -> int:
         carries += s.carries
         against = [x for x in stats.shot_list if x.side != side]
         shots += len(against)
-        goals += sum(1 for x in against if x.outcome == "goal")
+        goals += stats.score[1 if side == "l" else 0]
     n = len(paths)
     c = max(shows, 1)
     long = ", ".join(f">= {m:g} m {sum(1 for x in carries if x >= m) / n:.1f}" for m in CARRY_LENGTHS)

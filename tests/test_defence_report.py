@@ -36,7 +36,7 @@ def _log(tmp_path: Path, mirror: bool = False) -> Path:
     for k in range(3):
         x = -21.0 - k
         g.show(ball=(s * (x - 0.5), 0.0, 0.0, 0.0), moves={r10: (s * x, 0.0), r9: (s * 10.0, s * 20.0)})
-    g.show(playmode="free_kick_l" if mirror else "free_kick_r")
+    g.show(playmode="free_kick_l" if mirror else "free_kick_r", score=(1, 0) if mirror else (0, 1))
     return g.write(tmp_path / "m.rcg")
 
 
@@ -75,7 +75,7 @@ def test_report_prints_the_figures(tmp_path: Path, capsys: pytest.CaptureFixture
     _log(tmp_path)
     assert dr.main([str(tmp_path)]) == 0
     out = capsys.readouterr().out
-    assert "1 games: against us 0.00 goals, 0.00 shots a game" in out
+    assert "1 games: against us 1.00 goals, 0.00 shots a game" in out  # the score, not a shot log
     assert f"of ours goal-side 1.00, the nearest of them {_expected_nearest():.1f} m" in out
     assert "none within 5 m in 100%" in out
     assert ">= 5 m 1.0, >= 10 m 1.0" in out
