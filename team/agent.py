@@ -27,7 +27,9 @@ from team.behaviors import without_ball as nb
 from team.body import DEFAULT_BODY, BodyParams, max_dash_power
 from team.geometry import DEG, RAD, clamp, normalize_angle
 from team.landmarks import GOAL_HALF_WIDTH
+from team.skills import intercept as ic
 from team.skills.move_to import move_to
+from team.tactics import block as bk
 from team.tactics.snapshot import Action, PlayerInfo
 from team.world.last_kick import KICK_SAY, OURS, SELF, LastKick, kicker_of_jump
 
@@ -105,6 +107,10 @@ PRESSERS = 2  # their ball in our half: the chaser and the next nearest field pl
 PRESS_X = 0.0
 PRESS_DIST = 1.2  # m goal-side of the ball
 PRESS_RADIUS = 12.0  # m: only players this near the ball press
+BLOCK_LEAD = 3  # their ball by this many cycles (and we are more than this away): head the dribbler off
+BLOCK_RADIUS = 20.0  # m: field players this near where they get the ball may be the blocker
+BLOCK_KEEP = 5  # cycles a block point is kept while the new one stays within BLOCK_KEEP_DIST of it
+BLOCK_KEEP_DIST = 2.0
 # ... and only those goal-side of it (without_ball.goal_side)
 MARK_X = 20.0  # markers mark while the ball is behind this x
 FORWARD_LINE_BALL_X = -25.0  # our ball beyond this x: the forwards wait on the offside line
@@ -379,6 +385,7 @@ class Agent:
         self._tackle_time = -10  # game time of our last tackle (announced next cycle if it moved the ball)
         self._own_kick_time = -10  # game time of our last kick (the back-pass state)
         self._left_to_goalie = 0  # cycles in a row this field player has left the ball to our goalie
+        self._block: tuple[int, tuple[float, float]] | None = None  # (cycle, point) of the current block
         self._cycle = 0
         self.last_action = ""  # short tag of the last decision (logs and tests)
         self.last_target = (0.0, 0.0)  # where the last positioning decision went
@@ -752,6 +759,10 @@ class Agent:
             if tk is not None:
                 self.last_action = "tackle"
                 return tk
+        if not self.goalie and r.me > BLOCK_LEAD and r.me >= r.opp + BLOCK_LEAD:
+            pt = self._block_point(v, ball, r, me, mm)
+            if pt is not None:
+                return self._go_or_face(v, pt[0], pt[1], ball, "head_off", sprint=True)
         if chaser:
             cmd = self._chase_cmd(v, ball, v.ball_vel)
             self.last_action = "chase"
@@ -765,6 +776,33 @@ class Agent:
             if cmd is not None:
                 return cmd
         return self._positioning(v, ball, base, ours, our_ball=r.our_ball)
+
+    def _block_point(self, v: View, ball: tuple[float, float], r: nb.Race,
+                     me: tuple[float, float, float, float, float],
+                     mate_model: Any) -> tuple[float, float] | None:
+        """Where we head the dribbler off when we are the blocker (team.tactics.block), else None. A point
+        that moves less than BLOCK_KEEP_DIST is kept for BLOCK_KEEP cycles (no zig-zag after noisy sights)."""
+        start = ic.ball_at(ball, v.ball_vel, min(r.opp, ic.MAX_CYCLE))
+        if math.hypot(v.x - start[0], v.y - start[1]) > BLOCK_RADIUS:
+            return None
+        mm = ic.move_model(self._p, v.effort)
+        cands = [bk.Blocker(self.unum, *me, mm.reach, mm.radius)]
+        for t in v.teammates:
+            if t.goalie or t.conf < nb.MIN_CONF or math.hypot(t.x - start[0], t.y - start[1]) > BLOCK_RADIUS:
+                continue
+            tm = ic.DEFAULT_MODEL if mate_model is None else mate_model(t.unum)
+            cands.append(bk.Blocker(t.unum, t.x, t.y, t.vx, t.vy, t.body, tm.reach, tm.radius))
+        best = bk.best_blocker(start, r.opp, cands)
+        if best is None or best[0] != self.unum:
+            self._block = None
+            return None
+        pt = best[1]
+        if self._block is not None and self._cycle - self._block[0] <= BLOCK_KEEP:
+            old = self._block[1]
+            if math.hypot(pt[0] - old[0], pt[1] - old[1]) < BLOCK_KEEP_DIST:
+                return old
+        self._block = (self._cycle, pt)
+        return pt
 
     def _with_ball(self, v: View, ball: tuple[float, float], mode: str, single: bool) -> str:
         if self._follow_until >= self._cycle and not single and not self._opponent_near(v, ball):
