@@ -575,10 +575,28 @@ def test_only_goal_side_players_press_their_ball() -> None:
     ahead, behind = agent(2), agent(3)
     ahead.decide_view(view(x=-19.0, y=0.0, ball=ball, opponents=opps, teammates=(chaser,)))
     behind.decide_view(view(x=-27.0, y=4.0, ball=ball, opponents=opps, teammates=(chaser,)))
-    assert ahead.last_action != "press"
-    assert behind.last_action == "press"
+    assert ahead.last_action not in ("press", "head_off")
+    assert behind.last_action in ("press", "head_off")  # heading him off is pressing from goal-side too
     px, _ = behind.last_target
     assert px < ball[0]  # the press point is goal-side of the ball
+
+
+def test_a_goal_side_defender_heads_the_dribbler_off_on_his_way_to_goal() -> None:
+    """Their man on the ball at (-20, 0), one of ours 15 m goal-side, another 4 m behind and beside him: the
+    goal-side one runs to a point between the dribbler and our goal (where he meets him), not to the ball."""
+    ball = (-19.6, 0.0)
+    opps = (PlayerInfo(9, -20.0, 0.0), PlayerInfo(10, 0.0, 15.0))
+    a = agent(4)
+    a.decide_view(view(x=-35.0, y=0.0, body=0.0, ball=ball, ball_vel=(-0.3, 0.0), opponents=opps,
+                       teammates=(mate(6, -17.0, 4.0),)))
+    assert a.last_action == "head_off"
+    tx, ty = a.last_target
+    assert -35.0 < tx < ball[0] - 2.0 and abs(ty) < 1.0
+    # the same picture from behind: he is not the one heading him off
+    b = agent(6)
+    b.decide_view(view(x=-17.0, y=4.0, body=180.0, ball=ball, ball_vel=(-0.3, 0.0), opponents=opps,
+                       teammates=(mate(4, -35.0, 0.0),)))
+    assert b.last_action != "head_off"
 
 
 def test_at_our_byline_goal_side_means_nearer_our_goal_centre() -> None:
