@@ -5,8 +5,10 @@ Every cycle: classify the play mode (team.behaviors.situation), then
 * the goalie: catch what is catchable, else guard the ball-goal line (team.behaviors.goalie);
 * ball kickable: the tactics choose pass / dribble / shot / clear / hold, the kick planner kicks
   (team.behaviors.with_ball); in our restarts only the taker kicks, once, after a short wait;
-* otherwise the fastest teammate (reach times for everybody) chases, the others take the situation's
-  formation target (markers goal-side of dangerous opponents, capped at the offside line) and may tackle.
+* otherwise the fastest teammate (reach times for everybody) chases; when their ball is clearly theirs,
+  the one of ours first on their dribbler's path to our goal heads him off there (team.tactics.block);
+  the others take the situation's formation target (markers goal-side of dangerous opponents, capped at
+  the offside line) and may tackle.
 The neck keeps the ball in view (narrow view near the ball), scanning when it is lost. With
 ``positioning_only`` (or env DELAUNAY_POSITIONING_ONLY=1) nobody kicks or chases: the formation test mode.
 """
