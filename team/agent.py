@@ -28,7 +28,7 @@ from team.behaviors import with_ball as wb
 from team.behaviors import without_ball as nb
 from team.body import DEFAULT_BODY, BodyParams, max_dash_power
 from team.geometry import DEG, RAD, clamp, normalize_angle
-from team.landmarks import GOAL_HALF_WIDTH
+from team.landmarks import GOAL_HALF_WIDTH, PITCH_HALF_LENGTH, PITCH_HALF_WIDTH
 from team.skills import intercept as ic
 from team.skills.move_to import move_to
 from team.tactics import block as bk
@@ -617,7 +617,10 @@ class Agent:
         urgent = sprint or back or (near and not forward_run and (gap > URGENT_GAP or holding))
         power = self._power_for(v, urgent)
         power = min(power, self._pace_cap(v, urgent))
-        tight = sprint or holding
+        # off the pitch the loose radius far from the ball let a player stop 0.5 m outside the touchline for
+        # 82 cycles (a set-play detour had taken him there and his spot inside was within 1.6 m)
+        off = abs(v.x) > PITCH_HALF_LENGTH or abs(v.y) > PITCH_HALF_WIDTH
+        tight = sprint or holding or off
         tol = ARRIVE_TOLERANCE if tight else min(MAX_TOLERANCE, ARRIVE_TOLERANCE + bd / TOLERANCE_DIST)
         # Once the stamina capacity of the half is spent the stamina never climbs back over the recovery
         # threshold and the policy would forbid every dash: move on at a low power instead of freezing.

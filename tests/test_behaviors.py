@@ -581,6 +581,22 @@ def test_only_goal_side_players_press_their_ball() -> None:
     assert px < ball[0]  # the press point is goal-side of the ball
 
 
+def test_a_player_off_the_pitch_does_not_stop_within_the_loose_radius() -> None:
+    """Ball 18 m away (our mate on it), his spot (-18, -33.5) 1.2 m away: inside the pitch that is within the
+    loose arrive radius (0.7 m + 1 m per 12 m of ball distance) and he faces the ball; standing 0.5 m beyond
+    the touchline he moves to it."""
+    ball = (0.0, -28.0)
+    mates = (mate(9, 0.4, -28.0),)
+    inside, outside = agent(7), agent(7)
+    name, args = cmd_of(inside.decide_view(view(x=-18.0, y=-32.3, body=90.0, ball=ball, teammates=mates)))
+    to_ball = math.degrees(math.atan2(ball[1] + 32.3, ball[0] + 18.0)) - 90.0
+    assert inside.last_target == pytest.approx((-18.0, -33.5))
+    assert name == "turn" and args[0] == pytest.approx(to_ball, abs=0.1)  # arrived: faces the ball
+    name, _ = cmd_of(outside.decide_view(view(x=-18.0, y=-34.5, body=90.0, ball=ball, teammates=mates)))
+    assert outside.last_target == pytest.approx((-18.0, -33.5))
+    assert name == "dash"  # facing his spot: runs to it
+
+
 def test_a_goal_side_defender_heads_the_dribbler_off_on_his_way_to_goal() -> None:
     """Their man on the ball at (-20, 0), one of ours 15 m goal-side, another 4 m behind and beside him: the
     goal-side one runs to a point between the dribbler and our goal (where he meets him), not to the ball."""
