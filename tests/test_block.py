@@ -114,3 +114,11 @@ def test_a_later_opponent_leaves_more_time() -> None:
     assert bk.best_blocker((-10.0, 0.0), 0, [d]) != bk.best_blocker((-10.0, 0.0), 8, [d])
     unum, (px, _py) = bk.best_blocker((-10.0, 0.0), 8, [d])
     assert unum == 3 and px > -10.0 - 8 * bk.DRIBBLE_SPEED
+
+
+def test_a_ball_rolling_out_is_headed_off_on_the_pitch() -> None:
+    """Where they get the ball lies beyond the touchline: every block point is on the pitch."""
+    for b in (blocker(2, -10.0, 33.0), blocker(3, -30.0, 20.0)):  # in time for the start itself / later
+        got = bk.best_blocker((-10.0, 38.0), 6, [b])
+        assert got is not None
+        assert abs(got[1][0]) <= bk.PITCH_X and abs(got[1][1]) <= bk.PITCH_Y

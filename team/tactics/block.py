@@ -85,7 +85,9 @@ def best_blocker(start: tuple[float, float], opp_cycle: int, blockers: Sequence[
     path starts at ``start`` (where the opponent gets the ball) ``opp_cycle`` cycles from now. Earliest
     path point wins; among blockers in time for the same point, the one with the most cycles to spare.
     None when nobody is in time within ``horizon`` cycles of the path."""
-    path = [start, *dribble_path(start[0], start[1], horizon)]
+    sx = max(-PITCH_X, min(PITCH_X, start[0]))  # a ball rolling out: he gets it on the line at the latest
+    sy = max(-PITCH_Y, min(PITCH_Y, start[1]))
+    path = [(sx, sy), *dribble_path(sx, sy, horizon)]
     for i, (px, py) in enumerate(path):
         when = opp_cycle + i
         best = None
