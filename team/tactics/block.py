@@ -11,8 +11,9 @@ within DANGER_RADIUS. Pure functions on plain numbers; our goal is at x = -52.5.
 from __future__ import annotations
 
 import bisect
+import itertools
 import math
-from collections.abc import Sequence
+from collections.abc import Iterator, Sequence
 from typing import NamedTuple
 
 GOAL_X = -52.5
@@ -54,14 +55,17 @@ def dribble_direction(x: float, y: float) -> tuple[float, float]:
 def dribble_path(x: float, y: float, cycles: int, speed: float = DRIBBLE_SPEED) -> list[tuple[float, float]]:
     """The dribbler's predicted positions after 1..cycles cycles from (x, y) (kept on the pitch, stopping
     STOP_X short of our goal line)."""
-    out = []
+    return list(_path(x, y, cycles, speed))
+
+
+def _path(x: float, y: float, cycles: int, speed: float) -> Iterator[tuple[float, float]]:
+    """dribble_path one point at a time (best_blocker usually stops after a few)."""
     for _ in range(cycles):
         if x > STOP_X:
             ux, uy = dribble_direction(x, y)
             x = max(STOP_X, x + ux * speed)
             y = max(-PITCH_Y, min(PITCH_Y, y + uy * speed))
-        out.append((x, y))
-    return out
+        yield (x, y)
 
 
 def cycles_to(b: Blocker, px: float, py: float) -> int:
@@ -87,8 +91,7 @@ def best_blocker(start: tuple[float, float], opp_cycle: int, blockers: Sequence[
     None when nobody is in time within ``horizon`` cycles of the path."""
     sx = max(-PITCH_X, min(PITCH_X, start[0]))  # a ball rolling out: he gets it on the line at the latest
     sy = max(-PITCH_Y, min(PITCH_Y, start[1]))
-    path = [(sx, sy), *dribble_path(sx, sy, horizon)]
-    for i, (px, py) in enumerate(path):
+    for i, (px, py) in enumerate(itertools.chain(((sx, sy),), _path(sx, sy, horizon, DRIBBLE_SPEED))):
         when = opp_cycle + i
         best = None
         spare = -1
