@@ -18,13 +18,14 @@ import math
 from collections.abc import Iterable
 from dataclasses import dataclass
 
+from team.landmarks import PITCH_HALF_LENGTH
 from team.replay.outcomes import Frame
 
 CONTROL_DIST = 3.0  # m: their nearest player this near the ball has it (a dribbler kicks it 1-3 m ahead)
 GOAL_SIDE_MARGIN = 1.0
 NEAR_DIST = 5.0  # m: a goal-side player this near the ball is on the dribbler
 NEAREST_CAP = 40.0  # m: the nearest goal-side distance when nobody is goal-side
-GOAL_X = -52.5
+GOAL_X = -PITCH_HALF_LENGTH  # our goal line
 
 
 @dataclass(frozen=True)

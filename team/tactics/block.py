@@ -16,9 +16,10 @@ import math
 from collections.abc import Iterator, Sequence
 from typing import NamedTuple
 
-GOAL_X = -52.5
-PITCH_X = 52.5
-PITCH_Y = 34.0
+from team.landmarks import PITCH_HALF_LENGTH, PITCH_HALF_WIDTH
+
+PITCH_X, PITCH_Y = PITCH_HALF_LENGTH, PITCH_HALF_WIDTH
+GOAL_X = -PITCH_HALF_LENGTH  # our goal line
 DRIBBLE_SPEED = 0.7  # m/cycle: a dribbler's pace (kick, dash, dash), as in helios-base's block
 DANGER_RADIUS = 40.0  # m from our goal centre inside which the dribbler is assumed to head for the goal
 HORIZON = 30  # cycles of the dribbler's path searched
