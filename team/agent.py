@@ -1000,6 +1000,10 @@ class Agent:
                     return cmd
             return self._go_or_face(v, tx, ty, ball, "guard")
         tag = "formation"
+        # their restart comes next: their set play, or a pause (offside, foul, ...) in which we offended
+        # (``ours`` there names the offending side: keying the clearance on it let our players walk into the
+        # ball's circle in our foul's pause, and the server moved them out, once 4 m beyond the touchline)
+        theirs_next = kind in ("setplay", "pause") and not our_ball
         press = kind == "play" and not our_ball and bp[0] < PRESS_X
         press = press and math.hypot(bp[0] - v.x, bp[1] - v.y) < PRESS_RADIUS
         # only from goal-side: a presser in front of the ball is dribbled past (helios walked through the
@@ -1020,12 +1024,12 @@ class Agent:
             if our_ball and kind == "play" and self.row in self.forward_rows and bp[0] > FORWARD_LINE_BALL_X:
                 tx, ty = nb.on_the_line(tx, ty, v.opponents, bp[0])
                 tag = "line"
-            if kind in ("setplay", "pause") and not ours:
+            if theirs_next:
                 tx, ty = sp.keep_clear(tx, ty, ball, base)
             if base not in ("goal_kick", "kick_in", "corner_kick") or not ours:
                 tx, ty = nb.offside_cap(tx, ty, v.opponents, bp[0])
         tx, ty = clamp(tx, -52.0, 52.0), clamp(ty, -33.5, 33.5)
-        if kind in ("setplay", "pause") and not ours and base != "goal_kick":
+        if theirs_next and base != "goal_kick":
             wx, wy = sp.around_ball(v.x, v.y, tx, ty, ball)
             if (wx, wy) != (tx, ty):
                 return self._go_or_face(v, wx, wy, ball, "around")

@@ -1031,6 +1031,33 @@ def test_pushed_out_behind_our_goal_line_the_back_walks_round_their_kick_in() ->
     assert math.hypot(wx - ball[0], wy - ball[1]) > 9.15 and wy > -35.4
 
 
+@pytest.mark.parametrize(("mode", "side"), [
+    ("foul_charge_l", "l"), ("offside_l", "l"), ("back_pass_l", "l"), ("free_kick_fault_l", "l"),
+    ("foul_charge_r", "r"), ("offside_r", "r"),
+])
+def test_in_the_pause_after_our_offence_we_keep_clear_of_the_ball(mode: str, side: str) -> None:
+    """Doc §6: after an offence by X the server pauses 30 cycles and then pushes X's players out of the
+    9.15 m circle (we offended: the free kick is theirs). Our number 9's spot (Linear: (-3, 0) + ball / 2 =
+    (-1, 0)) lies 5 m from the ball; walking there in our foul's pause, the server moved him 7-8 m (helios
+    halves, session 16), once 4 m beyond the touchline. Whatever he heads for must lie outside the circle."""
+    a = agent(9)
+    ball = (4.0, 0.0)
+    a.decide_view(view(play_mode=mode, side=side, x=-12.0, y=3.0, ball=ball, time=1500))
+    tx, ty = a.last_target
+    assert math.hypot(tx - ball[0], ty - ball[1]) > 9.15, (mode, a.last_action, a.last_target)
+
+
+@pytest.mark.parametrize(("mode", "side"),
+                         [("foul_charge_r", "l"), ("offside_r", "l"), ("foul_charge_l", "r")])
+def test_in_the_pause_after_their_offence_we_take_our_spots_near_the_ball(mode: str, side: str) -> None:
+    """They offended: the free kick is ours and nobody of ours is pushed; number 9 heads for his spot
+    (-1, 0) itself, 5 m from the ball (no detour, no clearance)."""
+    a = agent(9)
+    a.decide_view(view(play_mode=mode, side=side, x=-12.0, y=3.0, ball=(4.0, 0.0), time=1500))
+    tx, ty = a.last_target
+    assert math.hypot(tx + 1.0, ty) < 0.5, (mode, a.last_action, a.last_target)
+
+
 def test_leave_to_goalie_only_for_a_catch_he_may_make() -> None:
     """The rule's cases by hand: in our area, the goalie (seen) within the catch rectangle's far corner
     (sqrt(1.2^2 + 0.5^2) = 1.3 m, doc §5.4) and no back pass; any one missing, the field player plays on."""
