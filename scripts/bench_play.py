@@ -33,6 +33,9 @@ SETPLAYS = ("kick_off", "free_kick", "kick_in", "corner_kick", "goal_kick", "ind
 PERIODS = 6  # the conceded goals are counted per sixth of the half (500 cycles of 3000)
 JUMP = 3.0  # m per cycle: a larger displacement is a move / the referee's push, not running
 _REF = re.compile(r"^(\d+),(\d+)\t\(referee (\S+)\)")
+# pauses after an offence of the mode's side: the server pushes that side's players out of the ball's circle
+OFFENCES = ("offside", "foul_charge", "foul_push", "back_pass", "free_kick_fault", "catch_fault",
+            "illegal_defense")
 
 
 @dataclass
@@ -45,6 +48,7 @@ class Half:
     run_mean: float = 0.0
     run_goalie: float = 0.0
     outside_max: int = 0  # cycles outside the pitch, worst player of ours
+    pushed: int = 0  # times the server moved one of ours out of the ball's circle after our offence
     setplays: int = 0  # our set plays (kick-offs, free kicks, kick-ins, corners, goal kicks)
     stalled: int = 0  # ... of which ended in drop_ball (not taken within the limit)
     slowest: int = 0  # cycles of our slowest set play until the next mode
@@ -56,14 +60,18 @@ class Half:
     notes: list[str] = field(default_factory=list)
 
 
-def run_figures(rcg: Path, side: str = "l") -> tuple[list[float], list[int]]:
-    """Metres run and cycles outside the pitch for each of the side's 11 players (from the rcg)."""
+def run_figures(rcg: Path, side: str = "l") -> tuple[list[float], list[int], int]:
+    """Metres run and cycles outside the pitch for each of the side's 11 players, and how often the server
+    pushed one of them out of the ball's circle later in the pause after the side's offence (from the rcg)."""
     from team.replay.rcg import read_rcg, slot_index
 
     slots = [slot_index(side, u) for u in range(1, 12)]
+    offences = {f"{o}_{side}" for o in OFFENCES}
     run = [0.0] * 11
     out = [0] * 11
+    pushed = 0
     prev = None
+    prev_mode = ""
     last_time = -1
     for f in read_rcg(rcg):
         pos = f.pos
@@ -72,12 +80,14 @@ def run_figures(rcg: Path, side: str = "l") -> tuple[list[float], list[int]]:
                 d = math.hypot(pos[s][0] - prev[s][0], pos[s][1] - prev[s][1])
                 if d < JUMP:
                     run[i] += d
+                elif f.playmode in offences and f.playmode == prev_mode:
+                    pushed += 1  # (as offside is called the server moves offside players too: unavoidable)
         if f.time != last_time or f.stime == 0:
             for i, s in enumerate(slots):
                 if abs(pos[s][0]) > 52.5 or abs(pos[s][1]) > 34.0:
                     out[i] += 1
-        prev, last_time = pos.copy(), f.time
-    return run, out
+        prev, last_time, prev_mode = pos.copy(), f.time, f.playmode
+    return run, out, pushed
 
 
 def referee_events(rcl: Path) -> list[tuple[int, str]]:
@@ -176,7 +186,7 @@ def play_half(cycles: int, log_dir: Path, opponent: str, player_log_level: str =
     result = run_match(cycles, log_dir, synch=True, connect_timeout=300.0, timeout=timeout, **kw)
     h = Half(result.score_left, result.score_right, notes=list(result.notes))
     if result.rcg is not None:
-        run, out = run_figures(result.rcg)
+        run, out, h.pushed = run_figures(result.rcg)
         h.run_goalie, h.run_min, h.run_mean = run[0], min(run[1:]), sum(run[1:]) / 10.0
         h.outside_max = max(out)
         try:
@@ -241,7 +251,7 @@ def main(argv: list[str] | None = None) -> int:
             print(f"half {i + 1}: {h.ours}-{h.theirs}  shots {h.shots}-{h.their_shots} passes {h.passes}  "
                   f"field run min/mean "
                   f"{h.run_min:.0f}/{h.run_mean:.0f} m, goalie {h.run_goalie:.0f} m  "
-                  f"outside max {h.outside_max} cycles  set plays "
+                  f"outside max {h.outside_max} cycles  pushed {h.pushed}  set plays "
                   f"{h.setplays} (drop_ball {h.stalled}, slowest {h.slowest} cycles)  "
                   f"exceptions {h.exceptions}" + (f"  notes: {'; '.join(h.notes)}" if h.notes else ""),
                   flush=True)
@@ -272,6 +282,8 @@ def main(argv: list[str] | None = None) -> int:
     print(f"least running field player: {field_min:.0f} m per half (target >= 500; goalie {goalie_min:.0f} m;"
           " helios-base's reference half: field >= 920, goalies 101 and 134)")
     print(f"worst time outside the pitch: {max(h.outside_max for h in halves)} cycles (target <= 50)")
+    print(f"pushed by the server out of the ball's circle after our offences: "
+          f"{sum(h.pushed for h in halves) / n * scale:.1f} per half (keeping clear, nobody is)")
     print(f"our set plays: {sum(h.setplays for h in halves)}, ended in drop_ball: "
           f"{sum(h.stalled for h in halves)}, slowest {max(h.slowest for h in halves)} cycles")
     print(f"python exceptions in player logs: {sum(h.exceptions for h in halves)}")

@@ -132,3 +132,29 @@ def test_a_half_that_fails_to_start_is_skipped_and_the_others_are_counted(monkey
     monkeypatch.setattr(bp, "play_half", lambda *a: (_ for _ in ()).throw(MatchError("no server")))
     assert bp.main(["--halves", "2"]) == 2
     assert "all 2 halves failed" in capsys.readouterr().err
+
+
+def test_run_figures_count_the_servers_pushes_after_our_offence_only(tmp_path: Path) -> None:
+    """By hand: l9 runs 1 m a show in play_on; later in our foul's pause (foul_charge_l, the clock stopped)
+    the server moves him 8 m (a push: counted, not run); in their foul's pause the same jump of l10 is no
+    push of ours; nor is l7's jump as our offside is called (the server places offside players at once);
+    a jump of l11 in play_on is neither run nor push."""
+    from team.replay.rcg import slot_index
+    from team.replay.synth import SynthLog
+
+    g = SynthLog("DelaunayFC", "Other")
+    l9, l10, l11 = slot_index("l", 9), slot_index("l", 10), slot_index("l", 11)
+    for k in range(3):
+        g.show(playmode="play_on", moves={l9: (float(k), 0.0)})
+    g.show(playmode="foul_charge_l")
+    g.show(moves={l9: (2.0, 8.0)})
+    g.show(playmode="free_kick_r")
+    g.show(playmode="foul_charge_r")
+    g.show(moves={l10: (20.0, 8.0)})
+    g.show(playmode="play_on")
+    g.show(playmode="offside_l", moves={slot_index("l", 7): (10.0, -20.0)})
+    g.show(playmode="play_on", moves={l11: (30.0, 30.0)})
+    run, _out, pushed = _bench_play().run_figures(g.write(tmp_path / "p.rcg"))
+    assert pushed == 1
+    assert run[8] == pytest.approx(2.0)  # the two metres run, not the push
+    assert run[9] == pytest.approx(0.0) and run[10] == pytest.approx(0.0)
