@@ -374,6 +374,7 @@ class Agent:
         self._catch_ban = 0  # cycles left of the catch ban
         self._goalie_ball = False  # the current free kick follows our goalie's catch
         self._catch_moved = False  # ... and the goalie has moved with the ball to his kick spot
+        self._around_side = 0  # the way round the ball's circle taken at their restart (setplay.around_side)
         self._kicks = LastKick()  # the kickers since the last stoppage, for the back-pass rule (goalie)
         self._mate_kick_seen = -1  # the latest teammate announcement already recorded in _kicks
         self._prev_ball_vel = (0.0, 0.0)
@@ -507,6 +508,7 @@ class Agent:
                 # goal line and helios cut it out in front of our goal)
                 self._goalie_ball = True
             self._catch_moved = False
+            self._around_side = 0
             self._mode, self._mode_age = v.play_mode, 0
             if v.play_mode != "play_on":
                 self._kicks.reset()  # the server forgets the kickers at every stoppage
@@ -1030,9 +1032,11 @@ class Agent:
                 tx, ty = nb.offside_cap(tx, ty, v.opponents, bp[0])
         tx, ty = clamp(tx, -52.0, 52.0), clamp(ty, -33.5, 33.5)
         if theirs_next and base != "goal_kick":
-            wx, wy = sp.around_ball(v.x, v.y, tx, ty, ball)
+            wx, wy = sp.around_ball(v.x, v.y, tx, ty, ball, self._around_side)
             if (wx, wy) != (tx, ty):
+                self._around_side = sp.around_side(v.x, v.y, wx, wy, ball)
                 return self._go_or_face(v, wx, wy, ball, "around")
+        self._around_side = 0
         return self._go_or_face(v, tx, ty, ball, tag)
 
 

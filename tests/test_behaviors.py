@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import itertools
 import math
+import random
 import re
 
 import numpy as np
@@ -1016,6 +1017,61 @@ def test_walking_round_the_circle_reaches_the_target(bx, by, ang, r, tx, ty) -> 
         x, y = x + k * (w[0] - x), y + k * (w[1] - y)
         assert math.hypot(x - bx, y - by) > 9.15
     assert math.hypot(t[0] - x, t[1] - y) < 1e-6
+
+
+def _walk_round(keep: bool, seed: int) -> tuple[int | None, int]:
+    """(cycles to the target or None, reversals of the way round): 0.6 m a cycle towards around_ball's point
+    from beliefs off by up to 0.3 m (ball and self), from the spot of session 17's case (their free kick at
+    (36.9, -28.4), our winger 9.4 m from it by the touchline, his spot on the far side of the ball)."""
+    rnd = random.Random(seed)
+    ball = (36.9, -28.4)
+    x, y = 43.9, -34.7
+    t = sp.keep_clear(34.0, -26.0, ball, "free_kick")
+    side = last = 0
+    reversals = 0
+    for k in range(150):
+        ob = (ball[0] + rnd.uniform(-0.3, 0.3), ball[1] + rnd.uniform(-0.3, 0.3))
+        ox, oy = x + rnd.uniform(-0.3, 0.3), y + rnd.uniform(-0.3, 0.3)
+        w = sp.around_ball(ox, oy, t[0], t[1], ob, side if keep else 0)
+        if w != t:
+            side = sp.around_side(ox, oy, w[0], w[1], ob)
+            reversals += last != 0 and side != last
+            last = side
+        d = math.hypot(w[0] - ox, w[1] - oy)
+        if d < 0.7:
+            return k, reversals
+        x, y = x + min(0.6, d) * (w[0] - ox) / d, y + min(0.6, d) * (w[1] - oy) / d
+    return None, reversals
+
+
+def test_the_way_round_their_free_kick_is_kept_against_belief_noise() -> None:
+    """The next point of the way round lay at the limit beyond the touchline: choosing afresh each cycle, the
+    noise of his belief flipped the side every other cycle (he dithered 0.5 m out and back for 50 cycles).
+    Keeping the side taken: no reversal, there in the time the path needs (about 28 m at 0.6 m a cycle)."""
+    fresh = [_walk_round(False, s) for s in range(8)]
+    kept = [_walk_round(True, s) for s in range(8)]
+    assert max(r for _, r in fresh) > 0  # the case is real: without the memory the side flips
+    assert all(r == 0 and k is not None and k <= 55 for k, r in kept), kept
+
+
+def test_the_agent_keeps_its_way_round_from_one_cycle_to_the_next() -> None:
+    """Two beliefs 0.3 m apart for which a fresh choice goes round different ways; the agent, having taken
+    one way at the first, keeps it at the second."""
+    ball_a, me_a = (36.9, -28.4), (43.9, -34.7)
+    sides = set()
+    a = agent(9)  # Linear: his spot (-3, 0) + ball / 2 lies on the far side of the ball
+    a.decide_view(view(play_mode="free_kick_r", x=me_a[0], y=me_a[1], ball=ball_a, time=1500))
+    assert a.last_action == "around"
+    first = sp.around_side(*me_a, *a.last_target, ball_a)
+    rnd = random.Random(3)
+    for _ in range(20):
+        b = (ball_a[0] + rnd.uniform(-0.3, 0.3), ball_a[1] + rnd.uniform(-0.3, 0.3))
+        m = (me_a[0] + rnd.uniform(-0.3, 0.3), me_a[1] + rnd.uniform(-0.3, 0.3))
+        t = (-3.0 + 0.5 * b[0], 0.5 * b[1])
+        sides.add(sp.around_side(*m, *sp.around_ball(*m, *t, b), b))
+        a.decide_view(view(play_mode="free_kick_r", x=m[0], y=m[1], ball=b, time=1501))
+        assert a.last_action == "around" and sp.around_side(*m, *a.last_target, b) == first
+    assert sides == {1, -1}  # fresh choices at those beliefs would have gone both ways
 
 
 def test_pushed_out_behind_our_goal_line_the_back_walks_round_their_kick_in() -> None:

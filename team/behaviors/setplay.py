@@ -24,6 +24,10 @@ DETOUR = 30.0  # deg round the circle per waypoint ...
 DETOUR_RADIUS = CLEARANCE + 0.5  # ... on this circle (the chords between waypoints stay outside 9.15 m)
 PITCH_X, PITCH_Y = 52.0, 33.5  # targets stay this far inside the lines
 OUTSIDE = 5.0  # m beyond those a detour point may lie (the server keeps players within ~5.5 m of the lines)
+# A way round already taken is kept while its next point lies less than this beyond that limit: choosing
+# afresh each cycle, a player whose next point lay right at the limit flipped sides with his belief's noise
+# and dithered 0.5 m out and back beyond the touchline for 50 cycles (self-play, session 17)
+KEEP_SIDE_EXCESS = 1.5
 TAKER_TIE = 0.5  # m: teammates this much nearer than us take it
 
 
@@ -106,10 +110,20 @@ def keep_clear(tx: float, ty: float, ball: tuple[float, float], base: str) -> tu
     return (max(-PITCH_X, min(PITCH_X, nx)), max(-PITCH_Y, min(PITCH_Y, ny)))
 
 
-def around_ball(x: float, y: float, tx: float, ty: float, ball: tuple[float, float]) -> tuple[float, float]:
+def around_side(x: float, y: float, wx: float, wy: float, ball: tuple[float, float]) -> int:
+    """Which way round the ball going from (x, y) to the waypoint (wx, wy) is: +1 anticlockwise, -1 not."""
+    cross = (x - ball[0]) * (wy - ball[1]) - (y - ball[1]) * (wx - ball[0])
+    return 1 if cross > 0.0 else -1
+
+
+def around_ball(x: float, y: float, tx: float, ty: float, ball: tuple[float, float],
+                side: int = 0) -> tuple[float, float]:
     """Where to head for (tx, ty) at their set play: the target itself, or, when the straight way crosses the
     circle the server clears around the ball, a point on its edge DETOUR degrees further round towards the
-    target (a player who ran through it was pushed back out each cycle: 80 cycles behind our goal line)."""
+    target (a player who ran through it was pushed back out each cycle: 80 cycles behind our goal line).
+    ``side`` (+1 anticlockwise, -1 clockwise; see around_side) keeps the way round taken before unless its
+    point lies more than KEEP_SIDE_EXCESS beyond the limit; 0 chooses: the shorter way, unless it leaves the
+    field further."""
     bx, by = ball
     ex, ey = tx - x, ty - y
     e2 = ex * ex + ey * ey
@@ -124,6 +138,9 @@ def around_ball(x: float, y: float, tx: float, ty: float, ball: tuple[float, flo
         a = a_me + s * math.radians(step)
         wx, wy = bx + math.cos(a) * DETOUR_RADIUS, by + math.sin(a) * DETOUR_RADIUS
         excess = max(0.0, abs(wx) - PITCH_X - OUTSIDE) + max(0.0, abs(wy) - PITCH_Y - OUTSIDE)
+        if s == side and excess < KEEP_SIDE_EXCESS:
+            best = (-1.0, wx, wy)
+            break
         if excess < best[0] - 1e-9:
             best = (excess, wx, wy)
     _, wx, wy = best
