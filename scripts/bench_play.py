@@ -33,9 +33,6 @@ SETPLAYS = ("kick_off", "free_kick", "kick_in", "corner_kick", "goal_kick", "ind
 PERIODS = 6  # the conceded goals are counted per sixth of the half (500 cycles of 3000)
 JUMP = 3.0  # m per cycle: a larger displacement is a move / the referee's push, not running
 _REF = re.compile(r"^(\d+),(\d+)\t\(referee (\S+)\)")
-# pauses after an offence of the mode's side: the server pushes that side's players out of the ball's circle
-OFFENCES = ("offside", "foul_charge", "foul_push", "back_pass", "free_kick_fault", "catch_fault",
-            "illegal_defense")
 
 
 @dataclass
@@ -63,10 +60,12 @@ class Half:
 def run_figures(rcg: Path, side: str = "l") -> tuple[list[float], list[int], int]:
     """Metres run and cycles outside the pitch for each of the side's 11 players, and how often the server
     pushed one of them out of the ball's circle later in the pause after the side's offence (from the rcg)."""
+    from team.behaviors.situation import PAUSE_BASES
     from team.replay.rcg import read_rcg, slot_index
 
     slots = [slot_index(side, u) for u in range(1, 12)]
-    offences = {f"{o}_{side}" for o in OFFENCES}
+    # the pauses after an offence of the mode's side (a catch is none): the server clears that side's players
+    offences = {f"{b}_{side}" for b in PAUSE_BASES if b != "goalie_catch_ball"}
     run = [0.0] * 11
     out = [0] * 11
     pushed = 0
