@@ -282,7 +282,7 @@ def main(argv: list[str] | None = None) -> int:
           " helios-base's reference half: field >= 920, goalies 101 and 134)")
     print(f"worst time outside the pitch: {max(h.outside_max for h in halves)} cycles (target <= 50)")
     print(f"pushed by the server out of the ball's circle after our offences: "
-          f"{sum(h.pushed for h in halves) / n * scale:.1f} per half (keeping clear, nobody is)")
+          f"{sum(h.pushed for h in halves) / n * scale:.1f} per half (we stand our ground in those pauses)")
     print(f"our set plays: {sum(h.setplays for h in halves)}, ended in drop_ball: "
           f"{sum(h.stalled for h in halves)}, slowest {max(h.slowest for h in halves)} cycles")
     print(f"python exceptions in player logs: {sum(h.exceptions for h in halves)}")

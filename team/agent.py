@@ -1002,10 +1002,11 @@ class Agent:
                     return cmd
             return self._go_or_face(v, tx, ty, ball, "guard")
         tag = "formation"
-        # their restart comes next: their set play, or a pause (offside, foul, ...) in which we offended
-        # (``ours`` there names the offending side: keying the clearance on it let our players walk into the
-        # ball's circle in our foul's pause, and the server moved them out, once 4 m beyond the touchline)
-        theirs_next = kind in ("setplay", "pause") and not our_ball
+        # their set play: keep clear of the ball. Not in the pause after an offence (``ours`` there names the
+        # offender): walking out of the circle in the pause after ours conceded 10 goals within 150 cycles
+        # after 40 of our offences, standing our ground 3 after 39 (helios, session 17: the server places
+        # those inside on the circle's edge, beside the ball); after theirs the free kick is ours anyway
+        theirs_next = kind == "setplay" and not our_ball
         press = kind == "play" and not our_ball and bp[0] < PRESS_X
         press = press and math.hypot(bp[0] - v.x, bp[1] - v.y) < PRESS_RADIUS
         # only from goal-side: a presser in front of the ball is dribbled past (helios walked through the

@@ -1088,30 +1088,28 @@ def test_pushed_out_behind_our_goal_line_the_back_walks_round_their_kick_in() ->
 
 
 @pytest.mark.parametrize(("mode", "side"), [
-    ("foul_charge_l", "l"), ("offside_l", "l"), ("back_pass_l", "l"), ("free_kick_fault_l", "l"),
-    ("foul_charge_r", "r"), ("offside_r", "r"),
+    ("foul_charge_l", "l"), ("offside_l", "l"), ("back_pass_l", "l"), ("foul_charge_r", "r"),
+    ("foul_charge_r", "l"), ("offside_r", "l"), ("foul_charge_l", "r"),
 ])
-def test_in_the_pause_after_our_offence_we_keep_clear_of_the_ball(mode: str, side: str) -> None:
-    """Doc §6: after an offence by X the server pauses 30 cycles and then pushes X's players out of the
-    9.15 m circle (we offended: the free kick is theirs). Our number 9's spot (Linear: (-3, 0) + ball / 2 =
-    (-1, 0)) lies 5 m from the ball; walking there in our foul's pause, the server moved him 7-8 m (helios
-    halves, session 16), once 4 m beyond the touchline. Whatever he heads for must lie outside the circle."""
-    a = agent(9)
-    ball = (4.0, 0.0)
-    a.decide_view(view(play_mode=mode, side=side, x=-12.0, y=3.0, ball=ball, time=1500))
-    tx, ty = a.last_target
-    assert math.hypot(tx - ball[0], ty - ball[1]) > 9.15, (mode, a.last_action, a.last_target)
-
-
-@pytest.mark.parametrize(("mode", "side"),
-                         [("foul_charge_r", "l"), ("offside_r", "l"), ("foul_charge_l", "r")])
-def test_in_the_pause_after_their_offence_we_take_our_spots_near_the_ball(mode: str, side: str) -> None:
-    """They offended: the free kick is ours and nobody of ours is pushed; number 9 heads for his spot
-    (-1, 0) itself, 5 m from the ball (no detour, no clearance)."""
+def test_in_the_pause_after_an_offence_we_take_our_spots(mode: str, side: str) -> None:
+    """Doc §6: after an offence the server pauses 30 cycles and then moves the offenders' players that are
+    inside the 9.15 m circle to its edge. We stand our ground either way: number 9 heads for his spot
+    (Linear: (-3, 0) + ball / 2 = (-1, 0), 5 m from the ball) itself, no clearance, no detour (walking
+    out of the circle after our offences conceded 10 goals in 150 cycles after 40 of them; standing, 3
+    after 39)."""
     a = agent(9)
     a.decide_view(view(play_mode=mode, side=side, x=-12.0, y=3.0, ball=(4.0, 0.0), time=1500))
     tx, ty = a.last_target
     assert math.hypot(tx + 1.0, ty) < 0.5, (mode, a.last_action, a.last_target)
+
+
+def test_at_their_free_kick_we_keep_clear_of_the_ball() -> None:
+    """Their free kick itself (no pause): number 9's spot 5 m from the ball is moved out of the circle."""
+    a = agent(9)
+    ball = (4.0, 0.0)
+    a.decide_view(view(play_mode="free_kick_r", x=-12.0, y=3.0, ball=ball, time=1500))
+    tx, ty = a.last_target
+    assert math.hypot(tx - ball[0], ty - ball[1]) > 9.15, (a.last_action, a.last_target)
 
 
 def test_leave_to_goalie_only_for_a_catch_he_may_make() -> None:
