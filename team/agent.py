@@ -1006,7 +1006,7 @@ class Agent:
         # offender): walking out of the circle in the pause after ours conceded 10 goals within 150 cycles
         # after 40 of our offences, standing our ground 3 after 39 (helios, session 17: the server places
         # those inside on the circle's edge, beside the ball); after theirs the free kick is ours anyway
-        theirs_next = kind == "setplay" and not our_ball
+        their_setplay = kind == "setplay" and not our_ball
         press = kind == "play" and not our_ball and bp[0] < PRESS_X
         press = press and math.hypot(bp[0] - v.x, bp[1] - v.y) < PRESS_RADIUS
         # only from goal-side: a presser in front of the ball is dribbled past (helios walked through the
@@ -1027,12 +1027,12 @@ class Agent:
             if our_ball and kind == "play" and self.row in self.forward_rows and bp[0] > FORWARD_LINE_BALL_X:
                 tx, ty = nb.on_the_line(tx, ty, v.opponents, bp[0])
                 tag = "line"
-            if theirs_next:
+            if their_setplay:
                 tx, ty = sp.keep_clear(tx, ty, ball, base)
             if base not in ("goal_kick", "kick_in", "corner_kick") or not ours:
                 tx, ty = nb.offside_cap(tx, ty, v.opponents, bp[0])
         tx, ty = clamp(tx, -52.0, 52.0), clamp(ty, -33.5, 33.5)
-        if theirs_next and base != "goal_kick":
+        if their_setplay and base != "goal_kick":
             wx, wy = sp.around_ball(v.x, v.y, tx, ty, ball, self._around_side)
             if (wx, wy) != (tx, ty):
                 self._around_side = sp.around_side(v.x, v.y, wx, wy, ball)
