@@ -20,13 +20,16 @@ from __future__ import annotations
 import argparse
 import itertools
 import math
+import os
 import re
 import sys
 import tempfile
 from dataclasses import dataclass, field
 from pathlib import Path
 
-HELIOS = "/opt/src/helios-base/src/start.sh -h {host} -p {port} -t {team}"
+HELIOS_ENV = "HELIOS_BASE"  # helios-base's build directory (its src/start.sh starts the team)
+HELIOS_DEFAULT = "/opt/src/helios-base"
+HELIOS_ARGS = " -h {host} -p {port} -t {team}"
 ROOT = Path(__file__).resolve().parents[1]
 TEAM_CONF = ROOT / "conf" / "team.yaml"
 SETPLAYS = ("kick_off", "free_kick", "kick_in", "corner_kick", "goal_kick", "indirect_free_kick")
@@ -55,6 +58,11 @@ class Half:
     passes: int = 0
     conceded_at: list[int] = field(default_factory=list)  # game times of the goals against us
     notes: list[str] = field(default_factory=list)
+
+
+def helios_start() -> Path:
+    """helios-base's start script: $HELIOS_BASE/src/start.sh, else under /opt/src/helios-base."""
+    return Path(os.environ.get(HELIOS_ENV) or HELIOS_DEFAULT) / "src" / "start.sh"
 
 
 def run_figures(rcg: Path, side: str = "l") -> tuple[list[float], list[int], int]:
@@ -178,7 +186,7 @@ def play_half(cycles: int, log_dir: Path, opponent: str, player_log_level: str =
     left = f"{ours} --belief-dir {{log_dir}}" if beliefs else ours
     kw: dict[str, str] = {"left": left}
     if opponent == "helios":
-        kw["right"], kw["right_name"] = HELIOS, "HELIOS_base"
+        kw["right"], kw["right_name"] = f"{helios_start()}{HELIOS_ARGS}", "HELIOS_base"
     elif opponent == "sbsp":
         kw["right"], kw["right_name"] = f"{ours} --config {sbsp_team(log_dir / 'sbsp')}", "DelaunaySBSP"
     # generous: 22 players start up slowly on a loaded machine (a half beside two matches missed 120 s)
@@ -224,8 +232,9 @@ def main(argv: list[str] | None = None) -> int:
         print(f"bench_play: --half-timeout must be > 0, got {args.half_timeout}", file=sys.stderr)
         return 2
     timeout = args.half_timeout if args.half_timeout is not None else 0.4 * args.cycles + 60.0
-    if args.opponent == "helios" and not Path(HELIOS.split()[0]).is_file():
-        print(f"bench_play: helios-base not found at {HELIOS.split()[0]}", file=sys.stderr)
+    if args.opponent == "helios" and not helios_start().is_file():
+        print(f"bench_play: helios-base not found: no {helios_start()} (build it and set ${HELIOS_ENV} "
+              "to its directory)", file=sys.stderr)
         return 2
     from team.match import MatchError, Terminated
 

@@ -158,3 +158,18 @@ def test_run_figures_count_the_servers_pushes_after_our_offence_only(tmp_path: P
     assert pushed == 1
     assert run[8] == pytest.approx(2.0)  # the two metres run, not the push
     assert run[9] == pytest.approx(0.0) and run[10] == pytest.approx(0.0)
+
+
+def test_helios_is_found_by_its_env_var_and_its_absence_is_one_line(monkeypatch, tmp_path: Path,
+                                                                    capsys) -> None:
+    """$HELIOS_BASE names helios-base's build directory; with no start script there the bench refuses in one
+    stderr line naming the path and the variable, before any half is played."""
+    bp = _bench_play()
+    monkeypatch.setenv("HELIOS_BASE", str(tmp_path / "hb"))
+    assert bp.helios_start() == tmp_path / "hb" / "src" / "start.sh"
+    monkeypatch.setattr(bp, "play_half", lambda *a: pytest.fail("no half may start without helios-base"))
+    assert bp.main(["--opponent", "helios"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and str(tmp_path / "hb" / "src" / "start.sh") in err[0] and "$HELIOS_BASE" in err[0]
+    monkeypatch.delenv("HELIOS_BASE")
+    assert bp.helios_start() == Path("/opt/src/helios-base/src/start.sh")

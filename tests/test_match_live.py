@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 import re
 import signal
 import subprocess
@@ -67,7 +68,7 @@ def test_300_cycle_synch_match_has_a_body_command_in_99_percent_of_player_cycles
     assert {s.kind for s in r.samples} <= {"pass", "through", "dribble", "shoot", "clear", "hold"}
 
 
-HELIOS = Path("/opt/src/helios-base/src")
+HELIOS = Path(os.environ.get("HELIOS_BASE") or "/opt/src/helios-base") / "src"  # as scripts/bench_play.py
 
 
 @pytest.mark.skipif(not (HELIOS / "player" / "sample_player").exists(), reason="helios-base is not built")
