@@ -11,7 +11,7 @@ import re
 
 import numpy as np
 import pytest
-from hypothesis import assume, example, given, settings
+from hypothesis import HealthCheck, assume, example, given, settings
 from hypothesis import strategies as st
 
 from team.agent import Agent, View
@@ -1019,19 +1019,19 @@ def test_walking_round_the_circle_reaches_the_target(bx, by, ang, r, tx, ty) -> 
     assert math.hypot(t[0] - x, t[1] - y) < 1e-6
 
 
-def _walk_round(keep: bool, seed: int) -> tuple[int | None, int]:
-    """(cycles to the target or None, reversals of the way round): 0.6 m a cycle towards around_ball's point
-    from beliefs off by up to 0.3 m (ball and self), from the spot of session 17's case (their free kick at
-    (36.9, -28.4), our winger 9.4 m from it by the touchline, his spot on the far side of the ball)."""
+def _walk_round(keep: bool, seed: int, ball: tuple[float, float], start: tuple[float, float],
+                spot: tuple[float, float], noise: float = 0.3) -> tuple[int | None, int, float]:
+    """(cycles to the target or None, reversals of the way round, worst excess beyond the lines): 0.6 m a
+    cycle towards around_ball's point from beliefs off by up to `noise` m (ball and self)."""
     rnd = random.Random(seed)
-    ball = (36.9, -28.4)
-    x, y = 43.9, -34.7
-    t = sp.keep_clear(34.0, -26.0, ball, "free_kick")
+    x, y = start
+    t = sp.keep_clear(*spot, ball, "free_kick")
     side = last = 0
     reversals = 0
+    worst = 0.0
     for k in range(150):
-        ob = (ball[0] + rnd.uniform(-0.3, 0.3), ball[1] + rnd.uniform(-0.3, 0.3))
-        ox, oy = x + rnd.uniform(-0.3, 0.3), y + rnd.uniform(-0.3, 0.3)
+        ob = (ball[0] + rnd.uniform(-noise, noise), ball[1] + rnd.uniform(-noise, noise))
+        ox, oy = x + rnd.uniform(-noise, noise), y + rnd.uniform(-noise, noise)
         w = sp.around_ball(ox, oy, t[0], t[1], ob, side if keep else 0)
         if w != t:
             side = sp.around_side(ox, oy, w[0], w[1], ob)
@@ -1039,27 +1039,87 @@ def _walk_round(keep: bool, seed: int) -> tuple[int | None, int]:
             last = side
         d = math.hypot(w[0] - ox, w[1] - oy)
         if d < 0.7:
-            return k, reversals
+            return k, reversals, worst
         x, y = x + min(0.6, d) * (w[0] - ox) / d, y + min(0.6, d) * (w[1] - oy) / d
-    return None, reversals
+        worst = max(worst, abs(x) - 52.5, abs(y) - 34.0)
+    return None, reversals, worst
 
 
 def test_the_way_round_their_free_kick_is_kept_against_belief_noise() -> None:
-    """The next point of the way round lay at the limit beyond the touchline: choosing afresh each cycle, the
-    noise of his belief flipped the side every other cycle (he dithered 0.5 m out and back for 50 cycles).
-    Keeping the side taken: no reversal, there in the time the path needs (about 28 m at 0.6 m a cycle)."""
-    fresh = [_walk_round(False, s) for s in range(8)]
-    kept = [_walk_round(True, s) for s in range(8)]
-    assert max(r for _, r in fresh) > 0  # the case is real: without the memory the side flips
-    assert all(r == 0 and k is not None and k <= 55 for k, r in kept), kept
+    """Between two ways round about as good (the shorter one's top just OFF_TIE beyond the touchline), a
+    fresh choice each cycle follows his belief's noise from one way to the other (session 17: a winger
+    dithered 0.5 m out and back for 50 cycles). Keeping the way taken: no reversal, there in the time the
+    path needs (about 30 m at 0.6 m a cycle)."""
+    top = sp.PITCH_Y + sp.OFF_TIE - sp.DETOUR_RADIUS
+    spot = (12.0 * math.cos(math.radians(150.0)), top + 12.0 * math.sin(math.radians(150.0)))
+    case = ((0.0, top), (10.0, top), spot)  # ball, start, spot
+    fresh = [_walk_round(False, s, *case) for s in range(8)]
+    kept = [_walk_round(True, s, *case) for s in range(8)]
+    assert max(r for _, r, _ in fresh) > 0  # the case is real: without the memory the side flips
+    assert all(r == 0 and k is not None and k <= 65 for k, r, _ in kept), kept
+
+
+def test_by_the_touchline_the_way_round_stays_on_the_pitch() -> None:
+    """Session 17's self-play case (their free kick at (36.9, -28.4), our winger 9.4 m from it by the
+    touchline, his spot on the far side) and session 18's helios one (their free kick at (-12.5, 29.1),
+    our back 9.5 m from it, his spot behind it): the two ways round are about as long, one leads beyond the
+    touchline. Judged by the next point only, the back took that one, 4.7 m beyond the line for 44 cycles.
+    Judged by the whole arc, both go the inside way: no reversal and never beyond the line."""
+    for ball, start, spot in (((36.9, -28.4), (43.9, -34.7), (34.0, -26.0)),
+                              ((-12.5, 29.1), (-4.5, 24.0), (-24.0, 31.0))):
+        for keep in (False, True):
+            for seed in range(6):
+                k, rev, worst = _walk_round(keep, seed, ball, start, spot)
+                assert k is not None and rev == 0, (ball, keep, seed, k, rev)
+                assert worst <= max(0.0, abs(start[1]) - 34.0) + 1e-9, (ball, keep, seed, worst)
+
+
+def _arc_excess(ball: tuple[float, float], a0: float, sweep: float) -> float:
+    """Brute force, 1 degree apart: how far the detour circle's arc goes beyond the target lines."""
+    n = max(1, math.ceil(abs(math.degrees(sweep))))
+    pts = [(ball[0] + sp.DETOUR_RADIUS * math.cos(a0 + sweep * k / n),
+            ball[1] + sp.DETOUR_RADIUS * math.sin(a0 + sweep * k / n)) for k in range(n + 1)]
+    return max(max(0.0, abs(x) - sp.PITCH_X) + max(0.0, abs(y) - sp.PITCH_Y) for x, y in pts)
+
+
+@settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.filter_too_much])
+@given(bx=st.floats(-40.0, 40.0), by=st.floats(24.0, 32.0), flip=st.booleans(), ang=st.floats(-180.0, 0.0),
+       r=st.floats(9.6, 14.0), dt=st.floats(120.0, 240.0), tr=st.floats(10.0, 16.0))
+def test_when_one_way_round_stays_on_the_pitch_the_walk_never_leaves_it(bx, by, flip, ang, r, dt,
+                                                                          tr) -> None:
+    """Oracle: the two arcs sampled every degree. When one way round stays within the target lines and the
+    other leaves them by more than OFF_TIE, a player starting on the pitch walks (fresh choice each cycle,
+    exact beliefs) to his spot without ever crossing those lines."""
+    ball = (bx, by)
+    start = (bx + r * math.cos(math.radians(ang)), by + r * math.sin(math.radians(ang)))
+    spot = (bx + tr * math.cos(math.radians(ang + dt)), by + tr * math.sin(math.radians(ang + dt)))
+    if flip:  # the same by the other touchline
+        ball, start, spot = (bx, -by), (start[0], -start[1]), (spot[0], -spot[1])
+    assume(abs(start[0]) <= sp.PITCH_X and abs(start[1]) <= sp.PITCH_Y)
+    assume(abs(spot[0]) <= sp.PITCH_X and abs(spot[1]) <= sp.PITCH_Y)
+    t = sp.keep_clear(*spot, ball, "free_kick")
+    assume(sp.around_ball(*start, *t, ball) != t)  # the straight way crosses the circle
+    a0 = math.atan2(start[1] - ball[1], start[0] - bx)
+    turn = (math.atan2(t[1] - ball[1], t[0] - bx) - a0 + math.pi) % (2.0 * math.pi) - math.pi
+    ways = [_arc_excess(ball, a0, turn), _arc_excess(ball, a0, turn - math.copysign(2.0 * math.pi, turn))]
+    assume(min(ways) == 0.0 and max(ways) > sp.OFF_TIE + 0.1)
+    x, y = start
+    for _ in range(200):
+        w = sp.around_ball(x, y, t[0], t[1], ball)
+        d = math.hypot(w[0] - x, w[1] - y)
+        if d < 1e-9:
+            break
+        x, y = x + min(1.0, d) * (w[0] - x) / d, y + min(1.0, d) * (w[1] - y) / d
+        assert abs(x) <= sp.PITCH_X + 1e-6 and abs(y) <= sp.PITCH_Y + 1e-6, (x, y)
+    assert math.hypot(t[0] - x, t[1] - y) < 1e-6
 
 
 def test_the_agent_keeps_its_way_round_from_one_cycle_to_the_next() -> None:
-    """Two beliefs 0.3 m apart for which a fresh choice goes round different ways; the agent, having taken
-    one way at the first, keeps it at the second."""
-    ball_a, me_a = (36.9, -28.4), (43.9, -34.7)
+    """Two beliefs 0.3 m apart for which a fresh choice goes round different ways (his spot straight across
+    the ball); the agent, having taken one way at the first, keeps it at the second."""
+    ball_a, me_a = (20.0, 0.0), (30.0, 0.0)
     sides = set()
-    a = agent(9)  # Linear: his spot (-3, 0) + ball / 2 lies on the far side of the ball
+    a = agent(9)  # Linear: his spot (-3, 0) + ball / 2 = (7, 0) lies across the ball
     a.decide_view(view(play_mode="free_kick_r", x=me_a[0], y=me_a[1], ball=ball_a, time=1500))
     assert a.last_action == "around"
     first = sp.around_side(*me_a, *a.last_target, ball_a)

@@ -24,9 +24,14 @@ DETOUR = 30.0  # deg round the circle per waypoint ...
 DETOUR_RADIUS = CLEARANCE + 0.5  # ... on this circle (the chords between waypoints stay outside 9.15 m)
 PITCH_X, PITCH_Y = 52.0, 33.5  # targets stay this far inside the lines
 OUTSIDE = 5.0  # m beyond those a detour point may lie (the server keeps players within ~5.5 m of the lines)
-# A way round already taken is kept while its next point lies less than this beyond that limit: choosing
-# afresh each cycle, a player whose next point lay right at the limit flipped sides with his belief's noise
-# and dithered 0.5 m out and back beyond the touchline for 50 cycles (self-play, session 17)
+# The way round is chosen by its whole arc: the one that leaves the pitch least, the shorter of two within
+# OFF_TIE m of each other. Judged by its next point only, a back by the touchline took the long way round
+# outside it, 4.7 m beyond the line for 44 cycles, where the way inside was free (helios, session 18).
+OFF_TIE = 0.5
+ARC_STEP = 10.0  # deg between the points of an arc that are checked
+# A way round already taken is kept unless the other leaves the pitch this much less: choosing afresh each
+# cycle, a player between two equal ways flipped sides with his belief's noise and dithered 0.5 m out and
+# back beyond the touchline for 50 cycles (self-play, session 17)
 KEEP_SIDE_EXCESS = 1.5
 TAKER_TIE = 0.5  # m: teammates this much nearer than us take it
 
@@ -116,14 +121,26 @@ def around_side(x: float, y: float, wx: float, wy: float, ball: tuple[float, flo
     return 1 if cross > 0.0 else -1
 
 
+def _arc_off_pitch(bx: float, by: float, a0: float, sweep: float) -> float:
+    """How far (m, x and y excess summed) the DETOUR_RADIUS circle's arc from angle a0 (rad) over `sweep`
+    (rad, signed) goes beyond the target lines PITCH_X / PITCH_Y at worst."""
+    n = max(1, math.ceil(abs(math.degrees(sweep)) / ARC_STEP))
+    worst = 0.0
+    for k in range(n + 1):
+        a = a0 + sweep * k / n
+        wx, wy = bx + math.cos(a) * DETOUR_RADIUS, by + math.sin(a) * DETOUR_RADIUS
+        worst = max(worst, max(0.0, abs(wx) - PITCH_X) + max(0.0, abs(wy) - PITCH_Y))
+    return worst
+
+
 def around_ball(x: float, y: float, tx: float, ty: float, ball: tuple[float, float],
                 side: int = 0) -> tuple[float, float]:
     """Where to head for (tx, ty) at their set play: the target itself, or, when the straight way crosses the
     circle the server clears around the ball, a point on its edge DETOUR degrees further round towards the
     target (a player who ran through it was pushed back out each cycle: 80 cycles behind our goal line).
-    ``side`` (+1 anticlockwise, -1 clockwise; see around_side) keeps the way round taken before unless its
-    point lies more than KEEP_SIDE_EXCESS beyond the limit; 0 chooses: the shorter way, unless it leaves the
-    field further."""
+    The way round leaves the pitch least over its whole arc, the shorter of two alike (OFF_TIE); ``side``
+    (+1 anticlockwise, -1 clockwise; see around_side), the way taken before, is kept unless the other
+    leaves the pitch KEEP_SIDE_EXCESS less."""
     bx, by = ball
     ex, ey = tx - x, ty - y
     e2 = ex * ex + ey * ey
@@ -132,17 +149,17 @@ def around_ball(x: float, y: float, tx: float, ty: float, ball: tuple[float, flo
         return (tx, ty)
     a_me = math.atan2(y - by, x - bx)
     turn = (math.atan2(ty - by, tx - bx) - a_me + math.pi) % (2.0 * math.pi) - math.pi
-    best = (math.inf, tx, ty)
-    for s in ((1.0, -1.0) if turn >= 0.0 else (-1.0, 1.0)):  # the shorter way unless it leaves the field
-        step = min(DETOUR, abs(math.degrees(turn))) if s * turn > 0.0 else DETOUR
-        a = a_me + s * math.radians(step)
-        wx, wy = bx + math.cos(a) * DETOUR_RADIUS, by + math.sin(a) * DETOUR_RADIUS
-        excess = max(0.0, abs(wx) - PITCH_X - OUTSIDE) + max(0.0, abs(wy) - PITCH_Y - OUTSIDE)
-        if s == side and excess < KEEP_SIDE_EXCESS:
-            best = (-1.0, wx, wy)
-            break
-        if excess < best[0] - 1e-9:
-            best = (excess, wx, wy)
-    _, wx, wy = best
+    # the two ways round, anticlockwise (+1) and clockwise (-1), each swept as far as the target's angle
+    full = 2.0 * math.pi
+    sweep = {1: turn if turn > 0.0 else turn + full, -1: turn if turn < 0.0 else turn - full}
+    off = {s: _arc_off_pitch(bx, by, a_me, sweep[s]) for s in (1, -1)}
+    if side in off and off[side] <= off[-side] + KEEP_SIDE_EXCESS:
+        s = side
+    elif abs(off[1] - off[-1]) > OFF_TIE:
+        s = 1 if off[1] < off[-1] else -1
+    else:
+        s = 1 if abs(sweep[1]) <= abs(sweep[-1]) else -1
+    a = a_me + s * math.radians(min(DETOUR, abs(math.degrees(sweep[s]))))
+    wx, wy = bx + math.cos(a) * DETOUR_RADIUS, by + math.sin(a) * DETOUR_RADIUS
     lim_x, lim_y = PITCH_X + OUTSIDE, PITCH_Y + OUTSIDE
     return (max(-lim_x, min(lim_x, wx)), max(-lim_y, min(lim_y, wy)))
