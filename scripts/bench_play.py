@@ -20,15 +20,12 @@ from __future__ import annotations
 import argparse
 import itertools
 import math
-import os
 import re
 import sys
 import tempfile
 from dataclasses import dataclass, field
 from pathlib import Path
 
-HELIOS_ENV = "HELIOS_BASE"  # helios-base's build directory (its src/start.sh starts the team)
-HELIOS_DEFAULT = "/opt/src/helios-base"
 HELIOS_ARGS = " -h {host} -p {port} -t {team}"
 ROOT = Path(__file__).resolve().parents[1]
 TEAM_CONF = ROOT / "conf" / "team.yaml"
@@ -61,8 +58,10 @@ class Half:
 
 
 def helios_start() -> Path:
-    """helios-base's start script: $HELIOS_BASE/src/start.sh, else under /opt/src/helios-base."""
-    return Path(os.environ.get(HELIOS_ENV) or HELIOS_DEFAULT) / "src" / "start.sh"
+    """helios-base's start script under team.server.helios_base_dir ($HELIOS_BASE or /opt/src/helios-base)."""
+    from team.server import helios_base_dir
+
+    return helios_base_dir() / "src" / "start.sh"
 
 
 def run_figures(rcg: Path, side: str = "l") -> tuple[list[float], list[int], int]:
@@ -233,7 +232,7 @@ def main(argv: list[str] | None = None) -> int:
         return 2
     timeout = args.half_timeout if args.half_timeout is not None else 0.4 * args.cycles + 60.0
     if args.opponent == "helios" and not helios_start().is_file():
-        print(f"bench_play: helios-base not found: no {helios_start()} (build it and set ${HELIOS_ENV} "
+        print(f"bench_play: helios-base not found: no {helios_start()} (build it and set $HELIOS_BASE "
               "to its directory)", file=sys.stderr)
         return 2
     from team.match import MatchError, Terminated

@@ -1,4 +1,5 @@
-"""Finding and running a local rcssserver: binary lookup, free loopback ports, a managed process."""
+"""Finding and running a local rcssserver: binary lookup, free loopback ports, a managed process; where the
+helios-base sparring team is built."""
 
 from __future__ import annotations
 
@@ -10,8 +11,11 @@ import socket
 import subprocess
 import time
 from collections.abc import Sequence
+from pathlib import Path
 
 ENV_VAR = "RCSSSERVER"
+HELIOS_ENV = "HELIOS_BASE"  # helios-base's build directory (its src/start.sh starts the team)
+HELIOS_DEFAULT = "/opt/src/helios-base"
 
 
 def find_rcssserver() -> str | None:
@@ -21,6 +25,11 @@ def find_rcssserver() -> str | None:
         path = shutil.which(env) or (env if os.access(env, os.X_OK) else None)
         return path
     return shutil.which("rcssserver")
+
+
+def helios_base_dir() -> Path:
+    """helios-base's build directory: $HELIOS_BASE if set, else /opt/src/helios-base (may not exist)."""
+    return Path(os.environ.get(HELIOS_ENV) or HELIOS_DEFAULT)
 
 
 def free_udp_port_block(count: int = 3, host: str = "127.0.0.1", attempts: int = 200) -> int:

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import os
 import re
 import signal
 import subprocess
@@ -15,6 +14,7 @@ from live_support import formation_dir, processes_mentioning
 
 from team.match import body_command_stats, final_score
 from team.replay import outcomes
+from team.server import helios_base_dir
 
 pytestmark = pytest.mark.live
 
@@ -68,7 +68,7 @@ def test_300_cycle_synch_match_has_a_body_command_in_99_percent_of_player_cycles
     assert {s.kind for s in r.samples} <= {"pass", "through", "dribble", "shoot", "clear", "hold"}
 
 
-HELIOS = Path(os.environ.get("HELIOS_BASE") or "/opt/src/helios-base") / "src"  # as scripts/bench_play.py
+HELIOS = helios_base_dir() / "src"
 
 
 @pytest.mark.skipif(not (HELIOS / "player" / "sample_player").exists(), reason="helios-base is not built")
