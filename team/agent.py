@@ -155,7 +155,6 @@ class View(NamedTuple):
 
 UNKNOWN_NEAR = 4.0  # m: unnamed players this near count as opponents (see _opponents_of)
 BALL_LOST_CONF = 0.2  # below this world-model ball confidence the ball counts as unknown (neck scans)
-TRACK_MAX_AGE = 30  # cycles: older player tracks are left out of the view
 
 
 def _conf(t: Any) -> float:
