@@ -374,6 +374,7 @@ class Agent:
         self._goalie_ball = False  # the current free kick follows our goalie's catch
         self._catch_moved = False  # ... and the goalie has moved with the ball to his kick spot
         self._around_side = 0  # the way round the ball's circle taken at their restart (setplay.around_side)
+        self._held_ours = False  # whose ball in play, with memory (without_ball.held_ball)
         self._kicks = LastKick()  # the kickers since the last stoppage, for the back-pass rule (goalie)
         self._mate_kick_seen = -1  # the latest teammate announcement already recorded in _kicks
         self._prev_ball_vel = (0.0, 0.0)
@@ -738,12 +739,14 @@ class Agent:
                 self.last_action = "leave_to_goalie"
                 return self._turn_to(v, ball[0], ball[1])[0]
             self._left_to_goalie = 0
+            self._held_ours = True
             return self._with_ball(v, ball, mode, single=False)
         self._left_to_goalie = 0
         # field players race among themselves: the goalie only leaves his line for balls in his area
         mates = v.teammates if self.goalie else tuple(t for t in v.teammates if not t.goalie)
         mm = self._type_models.lookup(v.types, v.mate_types) if v.types and v.mate_types else None
         r = nb.race(ball, v.ball_vel, me, p, v.effort, mates, v.opponents, mate_model=mm)
+        self._held_ours = nb.held_ball(r, self._held_ours)
         path = gk.shot_path(ball, v.ball_vel) if self.goalie else None
         if self.goalie:
             if path is not None:  # a shot on target: dash (no turn) to where he can catch it
@@ -781,7 +784,7 @@ class Agent:
             cmd = self._go(v, tx, ty, tolerance=0.3, sprint=True)
             if cmd is not None:
                 return cmd
-        return self._positioning(v, ball, base, ours, our_ball=r.our_ball)
+        return self._positioning(v, ball, base, ours, our_ball=r.our_ball, attack=self._held_ours)
 
     def _block_point(self, v: View, ball: tuple[float, float], r: nb.Race,
                      me: tuple[float, float, float, float, float],
@@ -981,13 +984,21 @@ class Agent:
                    and nb.goal_side(t.x, t.y, ball) and math.hypot(ball[0] - t.x, ball[1] - t.y) < mine)
 
     def _positioning(self, v: View, ball: tuple[float, float], base: str, ours: bool | None,
-                     our_ball: bool) -> str:
+                     our_ball: bool, attack: bool | None = None) -> str:
+        """The move to our place for the situation. ``our_ball`` is this cycle's race (pressing, marking);
+        ``attack`` (default: ``our_ball``) whose ball it is with memory (the forwards' run to the line)."""
+        if attack is None:
+            attack = our_ball
+        kind = sit.kind_of(base)
+        if kind != "play":
+            self._held_ours = attack  # a restart says whose ball it is when play resumes
         bp = predict_ball(ball, v.ball_vel)
+        # the formation follows the bare race: with the held verdict (offense kept through ties) we conceded
+        # 18 in 5 halves against helios (session 19), the defence caught up the pitch when the ball was lost
         situation = sit.formation_situation(base, ours, our_ball, self._goalie_ball)
         formation = sit.resolve(self.formations, situation)
         targets = self._targets(formation, bp)
         tx, ty = self._cache_target
-        kind = sit.kind_of(base)
         if self.goalie:
             if kind == "setplay" and ours:
                 tx, ty = clamp(tx, *GOALIE_X), clamp(ty, *GOALIE_Y)
@@ -1023,7 +1034,7 @@ class Agent:
                 if self.row in marks:
                     (tx, ty), self._watch = marks[self.row]  # the neck watches the man himself too
                     tag = "mark"
-            if our_ball and kind == "play" and self.row in self.forward_rows and bp[0] > FORWARD_LINE_BALL_X:
+            if attack and kind == "play" and self.row in self.forward_rows and bp[0] > FORWARD_LINE_BALL_X:
                 tx, ty = nb.on_the_line(tx, ty, v.opponents, bp[0])
                 tag = "line"
             if their_setplay:

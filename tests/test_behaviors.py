@@ -893,6 +893,50 @@ def test_forwards_wait_on_the_offside_line_when_we_have_the_ball() -> None:
     assert theirs.last_action != "line"
 
 
+def test_a_tie_for_the_ball_keeps_the_last_clear_verdict() -> None:
+    """held_ball: ours when we get there first, theirs only when they get there LOSE_LEAD cycles sooner; in
+    between (ties, one cycle behind) the last verdict stands, whichever it was, while the bare race flips."""
+    seq = [nb.Race(0, 5, 3, 7), nb.Race(4, 3, 3, 7), nb.Race(9, 3, 2, 7), nb.Race(9, 2, 2, 7),
+           nb.Race(9, 3, 3 - nb.LOSE_LEAD, 7), nb.Race(9, 3, 3, 7), nb.Race(9, 1, 2, 7)]
+    held, got = False, []
+    for r in seq:
+        held = nb.held_ball(r, held)
+        got.append(held)
+    assert got == [True, True, True, True, False, False, True]
+    assert [r.our_ball for r in seq] == [True, False, False, False, False, False, True]
+
+
+def test_a_forward_stays_on_the_line_while_an_opponent_only_draws_level_with_our_dribbler() -> None:
+    """Our man has the ball (the forward goes up to the line), then an opponent arrives as near it as he is:
+    the bare race calls a tie theirs, but the forward keeps waiting on the line (self-play: our forwards
+    went up only in 5-cycle bursts and stood 7-10 m behind their back line). Only when the opponent is
+    clearly first does he leave it; a fresh forward seeing the tie does not go up."""
+    from formations import Role
+
+    class WithRoles(Linear):
+        roles = tuple(Role(u, "r", "FW" if u >= 10 else "MF" if u >= 6 else "DF", "C", 0)
+                      for u in range(1, 12))
+
+    forms = {"before_kick_off": WithRoles(0.0), "normal": WithRoles()}
+    ball = (0.0, 0.0)
+    back = tuple(PlayerInfo(2 + i, 20.0, -15.0 + 10.0 * i) for i in range(4))
+    holder = mate(7, -0.5, 0.0)
+    level = PlayerInfo(9, 0.5, 0.0)
+    fw = Agent(forms, unum=10, positioning_only=False)
+    fw.decide_view(view(x=-5.0, y=-25.0, ball=ball, opponents=back, teammates=(holder,)))
+    assert fw.last_action == "line"
+    v_tie = view(x=-5.0, y=-25.0, ball=ball, opponents=(*back, level), teammates=(holder,), time=1)
+    fw.decide_view(v_tie)
+    assert fw.last_action == "line" and fw.last_target[0] == pytest.approx(20.0 - 1.5)
+    fresh = Agent(forms, unum=10, positioning_only=False)
+    fresh.decide_view(v_tie)
+    assert fresh.last_action != "line"
+    far = mate(7, -12.0, 0.0)  # the opponent has it at his feet, our nearest man 12 m away
+    fw.decide_view(view(x=-5.0, y=-25.0, ball=ball, opponents=(*back, PlayerInfo(9, 0.3, 0.0)),
+                        teammates=(far,), time=2))
+    assert fw.last_action != "line"
+
+
 def test_goalie_with_the_ball_at_his_feet_plays_it_away_at_once(monkeypatch: pytest.MonkeyPatch) -> None:
     """A back pass he may not catch, at his feet in our box with an opponent 8 m away: the goalie kicks it
     away (a pass or a clear: the ball leaves at >= 1 m/cycle by the doc §5.3 kick model), while a field

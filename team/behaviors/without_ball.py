@@ -22,6 +22,7 @@ MARK_RADIUS = 18.0  # m around a defender's formation target in which he looks f
 MARK_DIST = 1.5
 HOLDER_DIST = 2.0  # m: the opponent this near the ball is on it (not marked, see assign_marks)
 OFFSIDE_MARGIN = 1.0
+LOSE_LEAD = 2  # cycles: a held 'our ball' (held_ball) is given up when they get there this much sooner
 FORWARD_LINE_GAP = 1.5  # m behind our offside line where forwards wait while we have the ball
 TACKLE_DIST = 2.0
 PRESS_GOAL_SIDE = 0.5  # m: a presser is at least this much nearer our goal line than the ball ...
@@ -106,6 +107,19 @@ def race(ball: tuple[float, float], vel: tuple[float, float], me: tuple[float, f
         if n < best_opp:
             best_opp = n
     return Race(mine, best_mate, best_opp, unum)
+
+
+def held_ball(r: Race, held: bool) -> bool:
+    """Whose ball, with memory: ours when we get there first, theirs when they get there ``LOSE_LEAD`` cycles
+    sooner, else what it was. The bare race flips on ties while our man dribbles or a pass runs (self-play:
+    our forwards counted 60 % of the cycles of our own possession as ours, in runs of 5 cycles), and the
+    forwards, sent up to the offside line only while it says ours, never got there."""
+    ours = min(r.me, r.mate)
+    if ours < r.opp:
+        return True
+    if r.opp + LOSE_LEAD <= ours:
+        return False
+    return held
 
 
 def i_chase(r: Race, unum: int) -> bool:
