@@ -868,10 +868,9 @@ def test_our_free_kick_in_our_box_is_the_goalies_and_he_moves_to_the_free_side_f
     assert d.last_action not in ("to_ball", "wait", "kick")
 
 
-def test_forwards_wait_on_the_offside_line_when_we_have_the_ball() -> None:
-    """Our ball in midfield (a teammate has it at his feet), their back line at x = 20: a forward of the
-    formation (FW role) waits 1.5 m behind the offside line rather than at his formation target (-3 + 0);
-    a midfielder keeps his formation target; with their ball the forward keeps his too."""
+def _line_scene() -> tuple[dict, tuple[PlayerInfo, ...], PlayerInfo]:
+    """Formations whose roles make 10 and 11 forwards (FW), their back line of four at x = 20 and our man 7
+    with the ball at (0, 0) at his feet: the setting of the forwards' run to the offside line."""
     from formations import Role
 
     class WithRoles(Linear):
@@ -879,9 +878,16 @@ def test_forwards_wait_on_the_offside_line_when_we_have_the_ball() -> None:
                       for u in range(1, 12))
 
     forms = {"before_kick_off": WithRoles(0.0), "normal": WithRoles()}
-    ball = (0.0, 0.0)
     back = tuple(PlayerInfo(2 + i, 20.0, -15.0 + 10.0 * i) for i in range(4))
-    holder = mate(7, -0.5, 0.0)
+    return forms, back, mate(7, -0.5, 0.0)
+
+
+def test_forwards_wait_on_the_offside_line_when_we_have_the_ball() -> None:
+    """Our ball in midfield (a teammate has it at his feet), their back line at x = 20: a forward of the
+    formation (FW role) waits 1.5 m behind the offside line rather than at his formation target (-3 + 0);
+    a midfielder keeps his formation target; with their ball the forward keeps his too."""
+    forms, back, holder = _line_scene()
+    ball = (0.0, 0.0)
     fw = Agent(forms, unum=10, positioning_only=False)
     fw.decide_view(view(x=-5.0, y=-25.0, ball=ball, opponents=back, teammates=(holder,)))
     assert fw.last_action == "line" and fw.last_target[0] == pytest.approx(20.0 - 1.5)
@@ -911,16 +917,8 @@ def test_a_forward_stays_on_the_line_while_an_opponent_only_draws_level_with_our
     the bare race calls a tie theirs, but the forward keeps waiting on the line (self-play: our forwards
     went up only in 5-cycle bursts and stood 7-10 m behind their back line). Only when the opponent is
     clearly first does he leave it; a fresh forward seeing the tie does not go up."""
-    from formations import Role
-
-    class WithRoles(Linear):
-        roles = tuple(Role(u, "r", "FW" if u >= 10 else "MF" if u >= 6 else "DF", "C", 0)
-                      for u in range(1, 12))
-
-    forms = {"before_kick_off": WithRoles(0.0), "normal": WithRoles()}
+    forms, back, holder = _line_scene()
     ball = (0.0, 0.0)
-    back = tuple(PlayerInfo(2 + i, 20.0, -15.0 + 10.0 * i) for i in range(4))
-    holder = mate(7, -0.5, 0.0)
     level = PlayerInfo(9, 0.5, 0.0)
     fw = Agent(forms, unum=10, positioning_only=False)
     fw.decide_view(view(x=-5.0, y=-25.0, ball=ball, opponents=back, teammates=(holder,)))
