@@ -114,10 +114,9 @@ def held_ball(r: Race, held: bool) -> bool:
     sooner, else what it was. The bare race flips on ties while our man dribbles or a pass runs (self-play:
     our forwards counted 60 % of the cycles of our own possession as ours, in runs of 5 cycles), and the
     forwards, sent up to the offside line only while it says ours, never got there."""
-    ours = min(r.me, r.mate)
-    if ours < r.opp:
+    if r.our_ball:
         return True
-    if r.opp + LOSE_LEAD <= ours:
+    if r.opp + LOSE_LEAD <= min(r.me, r.mate):
         return False
     return held
 
