@@ -689,6 +689,9 @@ class Agent:
         kickable = p.kickable_area
         dist = math.hypot(ball[0] - v.x, ball[1] - v.y)
         known = v.ball is not None
+        if kind in ("pause", "setplay", "kick_off"):
+            # a restart says whose ball it is when play resumes (held_ball's memory starts from it)
+            self._held_ours = sit.ours_next(base, ours) if kind == "pause" else bool(ours)
         if not known and kind == "kick_off":
             ball, known = (0.0, 0.0), True  # the kick-off spot is known without seeing the ball
             dist = math.hypot(v.x, v.y)
@@ -704,8 +707,7 @@ class Agent:
                 return self._go_or_face(v, tx, ty, ball, "search")
             return "(turn 60)"
         if kind == "pause":
-            ours_next = bool(ours) if base == "goalie_catch_ball" else not ours
-            return self._positioning(v, ball, base, ours, our_ball=ours_next)
+            return self._positioning(v, ball, base, ours, our_ball=sit.ours_next(base, ours))
         if kind == "penalty":
             return self._penalty(v, ball, base, ours, dist, mode)
         # the goalie catches in play_on
@@ -990,8 +992,6 @@ class Agent:
         if attack is None:
             attack = our_ball
         kind = sit.kind_of(base)
-        if kind != "play":
-            self._held_ours = attack  # a restart says whose ball it is when play resumes
         bp = predict_ball(ball, v.ball_vel)
         # the formation follows the bare race: with the held verdict (offense kept through ties) we conceded
         # 18 in 5 halves against helios (session 19), the defence caught up the pitch when the ball was lost

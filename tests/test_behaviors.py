@@ -935,6 +935,21 @@ def test_a_forward_stays_on_the_line_while_an_opponent_only_draws_level_with_our
     assert fw.last_action != "line"
 
 
+@pytest.mark.parametrize(("mode", "ours"), [("free_kick_l", True), ("free_kick_r", False),
+                                             ("foul_charge_r", True), ("foul_charge_l", False),
+                                             ("goalie_catch_ball_l", True), ("goalie_catch_ball_r", False)])
+def test_a_restart_says_whose_ball_it_is_when_play_resumes(mode: str, ours: bool) -> None:
+    """After our restart (our free kick, their foul, our goalie's catch) a forward meeting a tie for the ball
+    in play_on keeps to the line, after theirs he does not: the held verdict starts from the restart."""
+    forms, back, holder = _line_scene()
+    ball = (0.0, 0.0)
+    fw = Agent(forms, unum=10, positioning_only=False)
+    fw.decide_view(view(play_mode=mode, x=-5.0, y=-25.0, ball=ball, opponents=back, teammates=(holder,)))
+    tie = (*back, PlayerInfo(9, 0.5, 0.0))
+    fw.decide_view(view(x=-5.0, y=-25.0, ball=ball, opponents=tie, teammates=(holder,), time=1))
+    assert (fw.last_action == "line") == ours, (mode, fw.last_action)
+
+
 def test_goalie_with_the_ball_at_his_feet_plays_it_away_at_once(monkeypatch: pytest.MonkeyPatch) -> None:
     """A back pass he may not catch, at his feet in our box with an opponent 8 m away: the goalie kicks it
     away (a pass or a clear: the ball leaves at >= 1 m/cycle by the doc §5.3 kick model), while a field

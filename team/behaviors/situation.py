@@ -55,6 +55,12 @@ def kind_of(base: str) -> str:
     return "play"  # play_on, drop_ball and anything unknown
 
 
+def ours_next(base: str, ours: bool | None) -> bool:
+    """Whose ball it is when play resumes after a pause: the catcher's side after goalie_catch_ball, the
+    other side after an offence (``ours`` is the side the play mode names)."""
+    return bool(ours) if base == "goalie_catch_ball" else not ours
+
+
 def formation_situation(base: str, ours: bool | None, our_ball: bool, goalie_ball: bool = False) -> str:
     """Name of the formation situation (a key of conf/team.yaml's formations; fallbacks in FALLBACK)."""
     if base == "kick_off":
