@@ -62,6 +62,10 @@ MAX_NECK_MOMENT = 180.0
 GOALIE_X = (-52.0, -42.0)  # goalie stays in this band in front of its goal line ...
 GOALIE_Y = (-9.0, 9.0)  # ... and within the goal-area width (+ margin)
 OWN_HALF_X = -0.5  # keep x <= this while the clock is stopped before a kick-off
+# Our kick-off taker waits beside the ball, facing our half and sweeping his neck: running up from his
+# formation spot facing their half he had seen none of ours behind him at the first kick-off of every half,
+# and kicked the ball (p 0.00, "nobody of ours reaches it") to helios at the circle (session 20: 4 of 4).
+KICK_OFF_TAKER_SPOT = (OWN_HALF_X, 0.0)
 NARROW_DIST = 20.0  # m: narrow view (a see every cycle) when the ball is nearer than this
 MARKER_ROLE_X = -15.0  # rows whose kick-off spot lies behind this x mark (defenders)
 POSITIONING_ENV = "DELAUNAY_POSITIONING_ONLY"
@@ -151,6 +155,7 @@ class View(NamedTuple):
     time: int = 0  # game time (cycle) of this view
     mate_kick_time: int = -1  # cycle of the latest kick a teammate announced (team.world.last_kick)
     frozen: int = 0  # cycles our body stays frozen (after a tackle or a charged foul: turns and dashes void)
+    half: int = 1  # 1, 2 the normal halves, 3+ extra (who kicks off: left in odd halves, right in even ones)
 
 
 UNKNOWN_NEAR = 4.0  # m: unnamed players this near count as opponents (see _opponents_of)
@@ -183,6 +188,7 @@ def view_of(world: Any) -> View:
         float(getattr(world, "capacity", 1e9)), _half_left(world),
         getattr(world, "type_params", None), int(getattr(world.me, "type_id", 0)), mates,
         int(world.time), int(getattr(world, "mate_kick_time", -1)), int(getattr(world.me, "frozen", 0)),
+        int(getattr(world, "half", 1)),
     )  # fmt: skip
 
 
@@ -243,14 +249,15 @@ def _restart_side(rest: str, side: str) -> bool | None:
     return None
 
 
-def mode_kind(play_mode: str, side: str) -> tuple[str, bool | None]:
+def mode_kind(play_mode: str, side: str, half: int = 1) -> tuple[str, bool | None]:
     """(kind, ours) of a raw ("kick_off_l") or normalised ("kick_off_our") play mode.
 
     kind is move / kick_off / setplay / play / over; ``ours`` says whether our side takes the restart
-    (for move modes: whether our side kicks off next: left first, else the side that conceded).
+    (for move modes: whether our side kicks off next: left in odd halves, right in even ones (doc §6), else
+    the side that conceded).
     """
     if play_mode == "before_kick_off":
-        return "move", side == "l"
+        return "move", (side == "l") == (half % 2 == 1)
     if play_mode.startswith("goal_") and not play_mode.startswith("goal_kick"):
         scored = _restart_side(play_mode[5:], side)
         return "move", (not scored) if scored is not None else False
@@ -384,6 +391,7 @@ class Agent:
         self._holds = 0  # consecutive with-ball decisions that held the ball
         self._follow_until = -1  # after a dribble kick: run after the ball until this cycle
         self._watch: tuple[float, float] | None = None  # this cycle's marked opponent (the neck looks too)
+        self._look_round = False  # this cycle the neck sweeps and the view is normal (our kick-off taker)
         self._kick_pred_age = 0
         self._tackle_time = -10  # game time of our last tackle (announced next cycle if it moved the ball)
         self._own_kick_time = -10  # game time of our last kick (the back-pass state)
@@ -434,8 +442,9 @@ class Agent:
         return f"(turn {_fmt(moment)})", normalize_angle(v.body + moment / scale)
 
     def _neck(self, v: View, body_after: float) -> str | None:
-        """``(turn_neck A)`` pointing the head at the ball (sweeping when unknown); None if aligned."""
-        if v.ball is None:
+        """``(turn_neck A)`` pointing the head at the ball (sweeping when unknown or looking round); None if
+        aligned."""
+        if v.ball is None or self._look_round:
             if abs(normalize_angle(body_after - v.body)) >= SEARCH_BODY_TURN:
                 want = 0.0  # the body sweeps (a view width a see); a moving neck as well would alias with it
             else:
@@ -469,7 +478,8 @@ class Agent:
         """``(change_view W)`` when the wanted width differs: narrow near a known ball, normal otherwise."""
         if self.positioning_only:
             return None
-        near = v.ball is not None and math.hypot(v.ball[0] - v.x, v.ball[1] - v.y) < NARROW_DIST
+        near = (v.ball is not None and math.hypot(v.ball[0] - v.x, v.ball[1] - v.y) < NARROW_DIST
+                and not self._look_round)
         want = "narrow" if near and v.ball_seen_ago <= 2 else "normal"
         return None if want == v.view_width else f"(change_view {want})"
 
@@ -488,6 +498,7 @@ class Agent:
         self._p = v.params or self.body
         self._cycle += 1
         self._watch = None
+        self._look_round = False
         v = self._with_own_kick(v)
         if v.ball is not None:
             self._searching = 0
@@ -514,7 +525,7 @@ class Agent:
                 self._kicks.reset()  # the server forgets the kickers at every stoppage
         else:
             self._mode_age += 1
-        kind, ours = mode_kind(v.play_mode, v.side)
+        kind, ours = mode_kind(v.play_mode, v.side, v.half)
         # everyone keeps the back-pass state before deciding: the goalie to refuse back passes, field players
         # to leave him the balls he may catch (gk.leave_to_goalie); last cycle's kicks are known by now
         jump = self._ball_jump(v)
@@ -566,15 +577,21 @@ class Agent:
         return v._replace(ball=(px, py), ball_vel=(pvx, pvy), ball_seen_ago=0)
 
     def _kick_off_position(self, v: View, kicking: bool, ball: tuple[float, float]) -> tuple[str, float]:
+        """Before a kick-off: `move` to our spot, then face the ball (our taker: beside it, looking round)."""
         hx, hy = self.kick_off_home
         if self.goalie:
             hx, hy = clamp(hx, *GOALIE_X), clamp(hy, *GOALIE_Y)
-        tx, ty = kick_off_spot(hx, hy, kicking)
+        taker = kicking and not self.goalie and self.unum == self.kick_off_taker
+        tx, ty = KICK_OFF_TAKER_SPOT if taker else kick_off_spot(hx, hy, kicking)
         if self._moves_pending > 0:
             self._moves_pending -= 1
         elif math.hypot(tx - v.x, ty - v.y) > MOVE_TOLERANCE:
             self._moves_pending = 2  # a move takes effect at once, but our belief lags a cycle or two
             return f"(move {_fmt(tx)} {_fmt(ty)})", v.body
+        if taker:
+            self._look_round = True
+            self.last_action = "look_round"
+            return self._turn_to(v, -PITCH_HALF_LENGTH, 0.0)
         return self._turn_to(v, ball[0], ball[1])
 
     def _position(

@@ -124,8 +124,36 @@ def test_non_kicking_forward_is_kept_out_of_the_centre_circle() -> None:
     cmds = agent.decide_view(view(play_mode="before_kick_off", side="r", x=-30.0, y=0.0))
     mx, my = args(cmds[0])
     assert math.hypot(mx, my) > 9.15 and mx < 0
-    cmds = make_agent(9).decide_view(view(play_mode="before_kick_off", side="l", x=-30.0, y=0.0))
-    assert args(cmds[0]) == pytest.approx([-3.0, 0.0])
+    cmds = make_agent(10).decide_view(view(play_mode="before_kick_off", side="l", x=-30.0, y=0.0))
+    assert args(cmds[0]) == pytest.approx([-5.0, -25.0])  # kicking: a legal home is kept as it is
+    # the second half is the right side's kick-off (doc §6): the left side keeps out of the circle then
+    cmds = make_agent(9).decide_view(view(play_mode="before_kick_off", side="l", x=-30.0, y=0.0, half=2))
+    mx, my = args(cmds[0])
+    assert math.hypot(mx, my) > 9.15 and mx < 0
+
+
+@pytest.mark.parametrize(("side", "half"), [("l", 1), ("r", 2), ("l", 3)])
+def test_our_kick_off_taker_waits_beside_the_ball_looking_round(side: str, half: int) -> None:
+    """Our kick-off taker (9: his home is nearest the centre) moves beside the ball, not to his home 3 m back,
+    then faces our half with the neck sweeping and a normal (not narrow) view: running up from his home
+    facing their half he knew none of ours behind him and kicked off to helios (session 20)."""
+    agent = Agent({"before_kick_off": LinearFormation(HOME, 0.0), "normal": LinearFormation(HOME, 0.5)},
+                  unum=9, positioning_only=False)
+    assert agent.kick_off_taker == 9
+    cmds = agent.decide_view(view(play_mode="before_kick_off", side=side, x=-30.0, y=0.0, half=half))
+    mx, my = args(cmds[0])
+    assert names(cmds)[0] == "move" and mx < -0.3 and math.hypot(mx, my) < 1.0  # kickable, own half
+    neck, necks = 0.0, []
+    for _ in range(8):  # the belief of the move lags two cycles; then he turns to our half and looks round
+        v = view(play_mode="before_kick_off", side=side, x=mx, y=my, body=180.0, neck=neck, half=half,
+                 view_width="narrow")
+        cmds = agent.decide_view(v)
+        assert body_count(cmds) == 1
+        if agent.last_action == "look_round":
+            assert cmds[0] == "(turn 0)" and "(change_view normal)" in cmds, cmds
+            neck += sum(args(c)[0] for c in cmds if c.startswith("(turn_neck"))
+            necks.append(neck)
+    assert len(necks) >= 5 and max(necks) >= 80.0 and min(necks) <= -80.0, necks
 
 
 def test_play_on_goes_towards_the_formation_target_of_the_predicted_ball() -> None:
