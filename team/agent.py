@@ -960,11 +960,13 @@ class Agent:
                 return f"(move {_fmt(sx)} {_fmt(sy)})"
             if self._mode_age < sp.wait_cycles(base) and self._mode_age < sp.LATEST:
                 self.last_action = "wait"
+                self._look_round = base != "kick_off"  # (the kick-off taker has looked round before it)
                 return self._turn_to(v, 52.5, 0.0)[0] if not goalie_ball else "(turn 0)"
             if sp.patient(base, ball[0], self._mode_age):
                 action = self._choose(v, ball, mode)
                 if action.success < sp.PATIENT_P:  # nobody free yet: wait for the others to get free
                     self.last_action = "wait"
+                    self._look_round = True
                     return self._turn_to(v, 52.5, 0.0)[0] if not goalie_ball else "(turn 0)"
                 return self._carry_out(v, ball, mode, action, single=True)
             return self._with_ball(v, ball, mode, single=True)

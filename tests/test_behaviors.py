@@ -251,6 +251,35 @@ def test_our_restart_nearest_player_goes_to_the_ball_and_kicks_within_the_limit(
     assert kicked is not None and kicked < 80  # well before drop_ball_time (100 cycles)
 
 
+@pytest.mark.parametrize("mode", ["free_kick_l", "kick_in_l", "goal_kick_l"])
+def test_our_restart_taker_looks_round_while_he_waits(mode: str) -> None:
+    """Our taker at the ball while he waits: a normal view and the neck sweeping both sides, not the narrow
+    cone on the ball at his feet (kick-ins in our half went to helios first 62 % of the time, mostly as
+    clears to "nobody of ours"; session 20). He still kicks in time."""
+    goalie = mode == "goal_kick_l"
+    a = agent(1 if goalie else 4, goalie=goalie)
+    ball = (-47.0, 9.16) if goalie else (-30.0, -34.0) if mode == "kick_in_l" else (-25.0, -10.0)
+    x, y, body, neck = ball[0] - 0.5, ball[1], 0.0, 0.0
+    mates = (mate(6, -10.0, 0.0), mate(9, 0.0, -20.0))
+    necks, views, kicked = [], set(), None
+    for cycle in range(sp.LATEST + 5):
+        cmds = a.decide_view(view(play_mode=mode, x=x, y=y, body=body, neck=neck, ball=ball, teammates=mates,
+                                  time=cycle))
+        if cmds[0].startswith("(kick"):
+            kicked = cycle
+            break
+        assert a.last_action == "wait", (cycle, a.last_action, cmds)
+        for c in cmds[1:]:
+            if c.startswith("(turn_neck"):
+                neck += float(c[11:-1])
+            elif c.startswith("(change_view"):
+                views.add(c[13:-1])
+        necks.append(neck)
+        body = 0.0
+    assert kicked is not None and kicked <= sp.LATEST
+    assert views == {"normal"} and max(necks) >= 80.0 and min(necks) <= -80.0, (views, necks)
+
+
 def test_not_the_nearest_means_no_restart_kick() -> None:
     a = agent(8)
     cmds = a.decide_view(view(play_mode="free_kick_l", x=9.5, y=20.0, ball=(10.0, 20.0),
