@@ -6,6 +6,8 @@ with its .rcl beside it. The tables pool all matches, one for our team and one f
 line gives the chains a match (a half in bench_play.py) that got past x = 17.5 and x = 30: a cheaper proxy
 for attacking play than goals (team/replay/possession.py). A third table gives, by where the ball was, the
 opponents' offside line and our most advanced player (team/replay/depth.py): the room our forwards leave.
+The last two give each side's restarts by kind: how long the taker waited and how often the other side
+touched the ball first after the kick, or within 30 cycles of it (team/replay/restarts.py).
 """
 
 from __future__ import annotations
@@ -13,6 +15,7 @@ from __future__ import annotations
 import argparse
 import logging
 import sys
+from dataclasses import dataclass, field
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -21,6 +24,7 @@ sys.path.insert(0, str(ROOT))
 from team.replay import depth as dp  # noqa: E402
 from team.replay import outcomes as oc  # noqa: E402
 from team.replay import possession as ps  # noqa: E402
+from team.replay import restarts as rs  # noqa: E402
 from team.replay.rcg import LogError  # noqa: E402
 
 
@@ -38,23 +42,54 @@ def match_files(arg: str) -> tuple[Path, Path]:
     raise ValueError(f"{p}: no {stem}.rcl beside it (the touches come from the rcl)")
 
 
+@dataclass
+class Report:
+    """What the tables pool: both sides' possession chains and restarts, our depth rows."""
+
+    ours: list[ps.Chain] = field(default_factory=list)
+    theirs: list[ps.Chain] = field(default_factory=list)
+    depth: list[dp.DepthRow] = field(default_factory=list)
+    our_restarts: list[rs.Restart] = field(default_factory=list)
+    their_restarts: list[rs.Restart] = field(default_factory=list)
+
+    def add(self, other: Report) -> None:
+        """Pool another match into this one."""
+        for name in ("ours", "theirs", "depth", "our_restarts", "their_restarts"):
+            getattr(self, name).extend(getattr(other, name))
+
+
 def match_chains(rcg: Path, rcl: Path, team: str) -> tuple[list[ps.Chain], list[ps.Chain]]:
     """(our chains, the opponents' chains) of one match."""
-    ours, theirs, _ = read_match(rcg, rcl, team)
-    return ours, theirs
+    r = read_match(rcg, rcl, team)
+    return r.ours, r.theirs
 
 
-def read_match(rcg: Path, rcl: Path, team: str) -> tuple[list[ps.Chain], list[ps.Chain], list[dp.DepthRow]]:
-    """(our chains, the opponents' chains, our depth rows) of one match, reading its frames once."""
+def read_match(rcg: Path, rcl: Path, team: str) -> Report:
+    """Chains, restarts and our depth rows of one match, reading its frames once."""
     frames, left, right = oc.read_frames(rcg)
     if team not in (left, right):
         raise ValueError(f"{rcg}: team {team!r} is not in this game (left {left!r}, right {right!r})")
     other = right if team == left else left
     sides = {n: s for n, s in ((left, "l"), (right, "r")) if n is not None}
     touches = oc.find_touches(oc.read_contacts(rcl), frames, sides)
-    ours = ps.chains(touches, frames, team, sides[team])
-    theirs = ps.chains(touches, frames, other, sides[other]) if other is not None else []
-    return ours, theirs, dp.depth_by_band(frames.values(), sides[team])
+    me = sides[team]
+    r = Report(ps.chains(touches, frames, team, me), [], dp.depth_by_band(frames.values(), me),
+               rs.restarts(frames, touches, team, me))
+    if other is not None:
+        r.theirs = ps.chains(touches, frames, other, sides[other])
+        r.their_restarts = rs.restarts(frames, touches, other, sides[other])
+    return r
+
+
+def restart_table(title: str, restarts: list[rs.Restart]) -> str:
+    """One side's restarts by kind and zone (pooled over matches)."""
+    lines = [f"{title}: restarts ({len(restarts)})",
+             f"  {'kind':20s} {'zone':10s} {'n':>5s} {'waited':>7s} {f'> {rs.SLOW}':>6s} {'1st theirs':>10s} "
+             f"{f'lost <= {rs.LOST_WINDOW}':>10s}"]
+    for r in rs.by_kind(restarts):
+        lines.append(f"  {r.kind:20s} {r.zone:10s} {r.n:5d} {r.waited:7.1f} {r.slow:6.2f} "
+                     f"{r.first_theirs:10.2f} {r.lost:10.2f}")
+    return "\n".join(lines)
 
 
 def depth_table(title: str, rows: list[dp.DepthRow]) -> str:
@@ -93,24 +128,21 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--team", default="DelaunayFC", help="our team name (default DelaunayFC)")
     args = ap.parse_args(argv)
     logging.basicConfig(level=logging.WARNING, format="%(levelname)s %(name)s: %(message)s")
-    ours: list[ps.Chain] = []
-    theirs: list[ps.Chain] = []
-    depth: list[dp.DepthRow] = []
+    pooled = Report()
     try:
         for i, m in enumerate(args.matches, 1):
             print(f"reading {i}/{len(args.matches)}: {m}", file=sys.stderr)
-            a, b, d = read_match(*match_files(m), args.team)
-            ours += a
-            theirs += b
-            depth += d
+            pooled.add(read_match(*match_files(m), args.team))
     except (ValueError, OSError, LogError) as exc:
         print(f"attack_report: error: {exc}", file=sys.stderr)
         return 2
     n = len(args.matches)
     print(f"{n} match{'es' if n != 1 else ''}")
-    print(table(args.team, ours, n))
-    print(table("opponents", theirs, n))
-    print(depth_table(args.team, depth))
+    print(table(args.team, pooled.ours, n))
+    print(table("opponents", pooled.theirs, n))
+    print(depth_table(args.team, pooled.depth))
+    print(restart_table(args.team, pooled.our_restarts))
+    print(restart_table("opponents", pooled.their_restarts))
     return 0
 
 
