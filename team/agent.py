@@ -64,7 +64,7 @@ GOALIE_Y = (-9.0, 9.0)  # ... and within the goal-area width (+ margin)
 OWN_HALF_X = -0.5  # keep x <= this while the clock is stopped before a kick-off
 # Our kick-off taker waits beside the ball, facing our half and sweeping his neck: running up from his
 # formation spot facing their half he had seen none of ours behind him at the first kick-off of every half,
-# and kicked the ball (p 0.00, "nobody of ours reaches it") to helios at the circle (session 20: 4 of 4).
+# and kicked the ball (p 0.00, "nobody of ours reaches it") to helios at the circle (session 20: 20 of 20).
 KICK_OFF_TAKER_SPOT = (OWN_HALF_X, 0.0)
 NARROW_DIST = 20.0  # m: narrow view (a see every cycle) when the ball is nearer than this
 MARKER_ROLE_X = -15.0  # rows whose kick-off spot lies behind this x mark (defenders)
@@ -391,7 +391,7 @@ class Agent:
         self._holds = 0  # consecutive with-ball decisions that held the ball
         self._follow_until = -1  # after a dribble kick: run after the ball until this cycle
         self._watch: tuple[float, float] | None = None  # this cycle's marked opponent (the neck looks too)
-        self._look_round = False  # this cycle the neck sweeps and the view is normal (our kick-off taker)
+        self._look_round = False  # this cycle the neck sweeps and the view is normal (our restart takers)
         self._kick_pred_age = 0
         self._tackle_time = -10  # game time of our last tackle (announced next cycle if it moved the ball)
         self._own_kick_time = -10  # game time of our last kick (the back-pass state)
