@@ -15,7 +15,7 @@ from __future__ import annotations
 import argparse
 import logging
 import sys
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -54,8 +54,8 @@ class Report:
 
     def add(self, other: Report) -> None:
         """Pool another match into this one."""
-        for name in ("ours", "theirs", "depth", "our_restarts", "their_restarts"):
-            getattr(self, name).extend(getattr(other, name))
+        for f in fields(self):
+            getattr(self, f.name).extend(getattr(other, f.name))
 
 
 def match_chains(rcg: Path, rcl: Path, team: str) -> tuple[list[ps.Chain], list[ps.Chain]]:
@@ -72,13 +72,11 @@ def read_match(rcg: Path, rcl: Path, team: str) -> Report:
     other = right if team == left else left
     sides = {n: s for n, s in ((left, "l"), (right, "r")) if n is not None}
     touches = oc.find_touches(oc.read_contacts(rcl), frames, sides)
-    me = sides[team]
-    r = Report(ps.chains(touches, frames, team, me), [], dp.depth_by_band(frames.values(), me),
-               rs.restarts(frames, touches, team, me))
-    if other is not None:
-        r.theirs = ps.chains(touches, frames, other, sides[other])
-        r.their_restarts = rs.restarts(frames, touches, other, sides[other])
-    return r
+    me, them = sides[team], sides.get(other) if other is not None else None
+    return Report(ps.chains(touches, frames, team, me),
+                  ps.chains(touches, frames, other, them) if them else [],
+                  dp.depth_by_band(frames.values(), me), rs.restarts(frames, touches, team, me),
+                  rs.restarts(frames, touches, other, them) if them else [])
 
 
 def restart_table(title: str, restarts: list[rs.Restart]) -> str:

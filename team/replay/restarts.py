@@ -8,6 +8,7 @@ the goal count of a few halves cannot show. Coordinates are in the side's own fr
 
 from __future__ import annotations
 
+from bisect import bisect_right
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
@@ -52,21 +53,19 @@ def restarts(frames: Mapping[int, Frame], touches: Sequence[Touch], team: str, s
     sign = 1.0 if side == "l" else -1.0
     modes = {f"{k}_{side}": k for k in KINDS}
     times = sorted(frames)
+    touch_times = [x.time for x in touches]  # touches come sorted by time (outcomes.find_touches)
     out: list[Restart] = []
-    began = None
-    prev = None
-    for i, t in enumerate(times):
+    began, prev = 0, None
+    for i, t in enumerate(times[:-1]):
         mode = frames[t].playmode
         if mode != prev:
-            began = t
-        prev = mode
+            began, prev = t, mode
         kind = modes.get(mode)
-        nxt = frames.get(times[i + 1]) if i + 1 < len(times) else None
-        if kind is None or nxt is None or nxt.playmode != "play_on" or began is None:
+        if kind is None or frames[times[i + 1]].playmode != "play_on":
             continue
-        after = [x for x in touches if t < x.time]
-        first_theirs = bool(after) and after[0].team != team
-        lost = any(x.team != team for x in after if x.time <= t + window)
+        j = bisect_right(touch_times, t)
+        first_theirs = j < len(touches) and touches[j].team != team
+        lost = any(x.team != team for x in touches[j:bisect_right(touch_times, t + window)])
         out.append(Restart(kind, began, t, sign * frames[t].ball[0], first_theirs, lost))
     return out
 
