@@ -58,6 +58,8 @@ SEARCH_RUN = 4  # cycles a player without the ball runs to his place before turn
 VIEW_HALF = {"narrow": 30.0, "normal": 60.0, "wide": 90.0}  # half view angle (deg), synch-see widths
 WATCH_MARGIN = 5.0  # deg kept inside the view cone's edge for the ball and a marker's man
 WATCH_BALL_DIST = 8.0  # m: nearer than this a marker only watches the ball
+LOOK_ROUND = "round"  # a gaze (Agent._gaze): the neck sweeps, the view is normal
+Gaze = str | tuple[float, float] | None
 MAX_NECK_MOMENT = 180.0
 GOALIE_X = (-52.0, -42.0)  # goalie stays in this band in front of its goal line ...
 GOALIE_Y = (-9.0, 9.0)  # ... and within the goal-area width (+ margin)
@@ -390,8 +392,9 @@ class Agent:
         self._intent: Intent | None = None  # the multi-kick action under way
         self._holds = 0  # consecutive with-ball decisions that held the ball
         self._follow_until = -1  # after a dribble kick: run after the ball until this cycle
-        self._watch: tuple[float, float] | None = None  # this cycle's marked opponent (the neck looks too)
-        self._look_round = False  # this cycle the neck sweeps and the view is normal (our restart takers)
+        # this cycle's wish for the head, set by the body behaviour and read by _neck / _view_cmd: None = the
+        # ball, LOOK_ROUND = sweep with a normal view (our restart takers), a point = a marker's man
+        self._gaze: Gaze = None
         self._kick_pred_age = 0
         self._tackle_time = -10  # game time of our last tackle (announced next cycle if it moved the ball)
         self._own_kick_time = -10  # game time of our last kick (the back-pass state)
@@ -444,7 +447,8 @@ class Agent:
     def _neck(self, v: View, body_after: float) -> str | None:
         """``(turn_neck A)`` pointing the head at the ball (sweeping when unknown or looking round); None if
         aligned."""
-        if v.ball is None or self._look_round:
+        gaze = self._gaze
+        if v.ball is None or gaze == LOOK_ROUND:
             if abs(normalize_angle(body_after - v.body)) >= SEARCH_BODY_TURN:
                 want = 0.0  # the body sweeps (a view width a see); a moving neck as well would alias with it
             else:
@@ -454,19 +458,18 @@ class Agent:
             bx, by = v.ball[0] + v.ball_vel[0], v.ball[1] + v.ball_vel[1]
             ang = math.atan2(by - v.y - v.vy, bx - v.x - v.vx) * RAD
             want = clamp(normalize_angle(ang - body_after), NECK_MIN, NECK_MAX)
-            if self._watch is not None and math.hypot(bx - v.x, by - v.y) > WATCH_BALL_DIST:
-                want = self._watch_neck(v, body_after, want)
+            if isinstance(gaze, tuple) and math.hypot(bx - v.x, by - v.y) > WATCH_BALL_DIST:
+                want = self._watch_neck(v, body_after, want, gaze)
         delta = want - v.neck
         if abs(delta) < 1.0:
             return None
         return f"(turn_neck {_fmt(delta)})"
 
-    def _watch_neck(self, v: View, body_after: float, ball_neck: float) -> float:
+    def _watch_neck(self, v: View, body_after: float, ball_neck: float, man_at: tuple[float, float]) -> float:
         """A marker's neck: the ball and his man in one look when both fit in the view cone, else each every
         other cycle. Looking only at the ball, markers lost track of their men (at helios' goals the
         shooter in our box had none of ours within 4-11 m)."""
-        assert self._watch is not None
-        wx, wy = self._watch
+        wx, wy = man_at
         man = math.atan2(wy - v.y - v.vy, wx - v.x - v.vx) * RAD
         man_neck = clamp(normalize_angle(man - body_after), NECK_MIN, NECK_MAX)
         half = VIEW_HALF.get(v.view_width, 30.0) - WATCH_MARGIN
@@ -479,7 +482,7 @@ class Agent:
         if self.positioning_only:
             return None
         near = (v.ball is not None and math.hypot(v.ball[0] - v.x, v.ball[1] - v.y) < NARROW_DIST
-                and not self._look_round)
+                and self._gaze != LOOK_ROUND)
         want = "narrow" if near and v.ball_seen_ago <= 2 else "normal"
         return None if want == v.view_width else f"(change_view {want})"
 
@@ -497,8 +500,7 @@ class Agent:
         """Pure decision on a View snapshot: [body command, optional (turn_neck A), optional change_view]."""
         self._p = v.params or self.body
         self._cycle += 1
-        self._watch = None
-        self._look_round = False
+        self._gaze = None
         v = self._with_own_kick(v)
         if v.ball is not None:
             self._searching = 0
@@ -589,7 +591,7 @@ class Agent:
             self._moves_pending = 2  # a move takes effect at once, but our belief lags a cycle or two
             return f"(move {_fmt(tx)} {_fmt(ty)})", v.body
         if taker:
-            self._look_round = True
+            self._gaze = LOOK_ROUND
             self.last_action = "look_round"
             return self._turn_to(v, -PITCH_HALF_LENGTH, 0.0)
         return self._turn_to(v, ball[0], ball[1])
@@ -724,7 +726,7 @@ class Agent:
                 return self._go_or_face(v, tx, ty, ball, "search")
             return "(turn 60)"
         if kind == "pause":
-            return self._positioning(v, ball, base, ours, our_ball=sit.ours_next(base, ours))
+            return self._positioning(v, ball, base, ours, our_ball=self._held_ours)  # set above
         if kind == "penalty":
             return self._penalty(v, ball, base, ours, dist, mode)
         # the goalie catches in play_on
@@ -960,13 +962,14 @@ class Agent:
                 return f"(move {_fmt(sx)} {_fmt(sy)})"
             if self._mode_age < sp.wait_cycles(base) and self._mode_age < sp.LATEST:
                 self.last_action = "wait"
-                self._look_round = base != "kick_off"  # (the kick-off taker has looked round before it)
+                if base != "kick_off":  # (the kick-off taker has looked round before it)
+                    self._gaze = LOOK_ROUND
                 return self._turn_to(v, 52.5, 0.0)[0] if not goalie_ball else "(turn 0)"
             if sp.patient(base, ball[0], self._mode_age):
                 action = self._choose(v, ball, mode)
                 if action.success < sp.PATIENT_P:  # nobody free yet: wait for the others to get free
                     self.last_action = "wait"
-                    self._look_round = True
+                    self._gaze = LOOK_ROUND
                     return self._turn_to(v, 52.5, 0.0)[0] if not goalie_ball else "(turn 0)"
                 return self._carry_out(v, ball, mode, action, single=True)
             return self._with_ball(v, ball, mode, single=True)
@@ -1051,7 +1054,7 @@ class Agent:
             if not our_ball and self.row in rows and bp[0] < MARK_X:
                 marks = nb.mark_assignments(targets, rows, v.opponents, bp)
                 if self.row in marks:
-                    (tx, ty), self._watch = marks[self.row]  # the neck watches the man himself too
+                    (tx, ty), self._gaze = marks[self.row]  # the neck watches the man himself too
                     tag = "mark"
             if attack and kind == "play" and self.row in self.forward_rows and bp[0] > FORWARD_LINE_BALL_X:
                 tx, ty = nb.on_the_line(tx, ty, v.opponents, bp[0])
