@@ -20,8 +20,8 @@ import goal_report as gr
 
 from team.replay import defence as df
 from team.replay import outcomes as oc
-from team.replay.rcg import LogError
-from team.replay.stats import match_stats
+from team.replay.rcg import LogError, read_rcg
+from team.replay.stats import game_stats
 
 CARRY_LENGTHS = (5.0, 10.0)
 
@@ -41,8 +41,9 @@ def main(argv: list[str] | None = None) -> int:
     for i, path in enumerate(paths, 1):
         print(f"reading {i}/{len(paths)}: {path}", file=sys.stderr)
         try:
-            frames, left, right = oc.read_frames(path)
-            stats = match_stats(path, None, strict=False)
+            fc = oc.FrameCollector()
+            stats = game_stats(read_rcg(path), on_show=fc)
+            frames, left, right = fc.frames, fc.left, fc.right
         except (LogError, OSError, ValueError) as e:
             print(f"defence_report: {path}: {e}", file=sys.stderr)
             return 2

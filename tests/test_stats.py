@@ -246,3 +246,19 @@ def test_reference_distance_is_physical(ref_stats) -> None:
         assert p.stamina_min >= 0 and p.stamina_final <= 8000 + 1e-6
     assert s.left.possession_share + s.right.possession_share == pytest.approx(1.0)
     assert not math.isnan(s.left.possession_share)
+
+
+def test_one_pass_gives_what_two_reads_give(shared_dir) -> None:
+    """game_stats handing each show to a FrameCollector (defence_report's single read) yields the same
+    statistics as match_stats and the same frames as read_frames, each reading the file on its own."""
+    from team.replay import outcomes as oc
+    from team.replay.rcg import read_rcg
+    from team.replay.stats import game_stats, match_stats
+
+    rcg = shared_dir / "reference/matches/helios-vs-helios-synch-half.rcg.gz"
+    fc = oc.FrameCollector()
+    one = game_stats(read_rcg(rcg), on_show=fc)
+    frames, left, right = oc.read_frames(rcg)
+    assert one == match_stats(rcg)
+    assert (fc.left, fc.right) == (left, right) and left and right
+    assert fc.frames == frames and len(frames) > 1000

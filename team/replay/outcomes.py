@@ -17,7 +17,7 @@ from pathlib import Path
 
 import numpy as np
 
-from team.replay.rcg import read_rcg, slot_player
+from team.replay.rcg import ShowFrame, read_rcg, slot_player
 from team.replay.rcl import PLAYER, read_rcl
 
 log = logging.getLogger(__name__)
@@ -376,18 +376,29 @@ def player_logs(directory: Path, team: str) -> dict[int, Path]:
 
 def read_frames(rcg_path: Path) -> tuple[dict[int, Frame], str | None, str | None]:
     """The first show of each cycle as a :class:`Frame`, and the left and right team names."""
-    game = read_rcg(rcg_path)
-    frames: dict[int, Frame] = {}
-    left = right = None
-    for f in game.frames():
+    fc = FrameCollector()
+    for f in read_rcg(rcg_path).frames():
+        fc(f)
+    return fc.frames, fc.left, fc.right
+
+
+class FrameCollector:
+    """read_frames one show at a time: call it with each show; a report that also feeds the shows to other
+    consumers (team.replay.stats.game_stats) reads the file once."""
+
+    def __init__(self) -> None:
+        self.frames: dict[int, Frame] = {}
+        self.left: str | None = None
+        self.right: str | None = None
+
+    def __call__(self, f: ShowFrame) -> None:
         if f.stime:
-            continue
-        left = f.team_l or left
-        right = f.team_r or right
+            return
+        self.left = f.team_l or self.left
+        self.right = f.team_r or self.right
         pos = f.pos.tolist()
-        frames[f.time] = Frame(f.time, f.playmode, (float(f.ball[0]), float(f.ball[1])),
-                               {slot_player(i): (xy[0], xy[1]) for i, xy in enumerate(pos)})
-    return frames, left, right
+        self.frames[f.time] = Frame(f.time, f.playmode, (float(f.ball[0]), float(f.ball[1])),
+                                    {slot_player(i): (xy[0], xy[1]) for i, xy in enumerate(pos)})
 
 
 def read_contacts(rcl_path: Path) -> list[Command]:

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import math
 from collections import Counter
+from collections.abc import Callable
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Any
@@ -191,14 +192,21 @@ def is_shot(x: float, y: float, vx: float, vy: float, side: str, decay: float, g
 
 def match_stats(rcg_path: str | Path, rcl_path: str | Path | None = None, strict: bool = True) -> MatchStats:
     """Compute :class:`MatchStats` from an rcg (and optional rcl); raises :class:`LogError` on bad files."""
-    game = R.read_rcg(rcg_path, strict=strict)
-    acc = _Accumulator(game)
-    for frame in game:
-        acc.add(frame)
-    stats = acc.finish()
+    stats = game_stats(R.read_rcg(rcg_path, strict=strict))
     if rcl_path is not None:
         _add_rcl(stats, rcl_path, strict)
     return stats
+
+
+def game_stats(game: R.GameLog, on_show: Callable[[R.ShowFrame], None] | None = None) -> MatchStats:
+    """:class:`MatchStats` of an opened game log in one pass, handing every show to ``on_show`` too (e.g.
+    team.replay.outcomes.FrameCollector: one read of the file for both)."""
+    acc = _Accumulator(game)
+    for frame in game:
+        acc.add(frame)
+        if on_show is not None:
+            on_show(frame)
+    return acc.finish()
 
 
 class _Accumulator:
