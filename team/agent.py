@@ -59,6 +59,12 @@ VIEW_HALF = {"narrow": 30.0, "normal": 60.0, "wide": 90.0}  # half view angle (d
 WATCH_MARGIN = 5.0  # deg kept inside the view cone's edge for the ball and a marker's man
 WATCH_BALL_DIST = 8.0  # m: nearer than this a marker only watches the ball
 LOOK_ROUND = "round"  # a gaze (Agent._gaze): the neck sweeps, the view is normal
+# A gaze: the neck at the teammate known least (helios-base's Neck_TurnToLowConfTeammate), while he holds the
+# ball: the hold skill keeps it in his kickable area, inside visible_distance, so it is seen in every see
+# whatever the neck does. Freeing the neck whenever the ball was within 2 m (session 20's "scan") also took
+# the eyes off balls still rolling in, and kick-off passes were lost; a hold has the ball under control.
+LOOK_MATES = "mates"
+LOW_CONF = 0.9  # teammates known better than this need no look
 Gaze = str | tuple[float, float] | None
 MAX_NECK_MOMENT = 180.0
 GOALIE_X = (-52.0, -42.0)  # goalie stays in this band in front of its goal line ...
@@ -393,7 +399,8 @@ class Agent:
         self._holds = 0  # consecutive with-ball decisions that held the ball
         self._follow_until = -1  # after a dribble kick: run after the ball until this cycle
         # this cycle's wish for the head, set by the body behaviour and read by _neck / _view_cmd: None = the
-        # ball, LOOK_ROUND = sweep with a normal view (our restart takers), a point = a marker's man
+        # ball, LOOK_ROUND = sweep with a normal view (our restart takers), LOOK_MATES = the teammate known
+        # least (the holder), a point = a marker's man
         self._gaze: Gaze = None
         self._kick_pred_age = 0
         self._tackle_time = -10  # game time of our last tackle (announced next cycle if it moved the ball)
@@ -460,10 +467,28 @@ class Agent:
             want = clamp(normalize_angle(ang - body_after), NECK_MIN, NECK_MAX)
             if isinstance(gaze, tuple) and math.hypot(bx - v.x, by - v.y) > WATCH_BALL_DIST:
                 want = self._watch_neck(v, body_after, want, gaze)
+            elif gaze == LOOK_MATES:
+                want = self._low_conf_neck(v, body_after)
         delta = want - v.neck
         if abs(delta) < 1.0:
             return None
         return f"(turn_neck {_fmt(delta)})"
+
+    def _low_conf_neck(self, v: View, body_after: float) -> float:
+        """Neck angle at the field teammate known least (conf below LOW_CONF) that the neck can bring into
+        view; the search sweep when all of them are known well."""
+        half = VIEW_HALF.get(v.view_width, 30.0)
+        best, want = LOW_CONF, None
+        for t in v.teammates:
+            if t.goalie or t.conf >= best:
+                continue
+            rel = normalize_angle(math.atan2(t.y - v.y, t.x - v.x) * RAD - body_after)
+            if abs(rel) <= NECK_MAX + half:
+                best, want = t.conf, clamp(rel, NECK_MIN, NECK_MAX)
+        if want is None:
+            want = SEARCH_NECKS[self._scan % len(SEARCH_NECKS)]
+            self._scan += 1
+        return want
 
     def _watch_neck(self, v: View, body_after: float, ball_neck: float, man_at: tuple[float, float]) -> float:
         """A marker's neck: the ball and his man in one look when both fit in the view cone, else each every
@@ -862,6 +887,8 @@ class Agent:
         the action has already taken (its last allowed one is a single kick)."""
         self.last_action = action.kind
         self._holds = self._holds + 1 if action.kind == "hold" else 0
+        if action.kind == "hold" and action.score > -1.0:  # (-1: no legal kick, the clear below)
+            self._gaze = LOOK_MATES
         self._intent = None
         if action.score <= -1.0 and action.kind == "hold":
             cmd = wb.clear_kick(v.x, v.y, v.body, ball, v.ball_vel, self._p, v.vx, v.vy)
