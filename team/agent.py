@@ -19,7 +19,7 @@ import logging
 import math
 import os
 from collections.abc import Mapping
-from typing import Any, NamedTuple
+from typing import Any, Literal, NamedTuple
 
 from team.behaviors import goalie as gk
 from team.behaviors import setplay as sp
@@ -58,14 +58,14 @@ SEARCH_RUN = 4  # cycles a player without the ball runs to his place before turn
 VIEW_HALF = {"narrow": 30.0, "normal": 60.0, "wide": 90.0}  # half view angle (deg), synch-see widths
 WATCH_MARGIN = 5.0  # deg kept inside the view cone's edge for the ball and a marker's man
 WATCH_BALL_DIST = 8.0  # m: nearer than this a marker only watches the ball
-LOOK_ROUND = "round"  # a gaze (Agent._gaze): the neck sweeps, the view is normal
+LOOK_ROUND: Literal["round"] = "round"  # a gaze (Agent._gaze): the neck sweeps, the view is normal
 # A gaze: the neck at the teammate known least (helios-base's Neck_TurnToLowConfTeammate), while he holds the
 # ball: the hold skill keeps it in his kickable area, inside visible_distance, so it is seen in every see
 # whatever the neck does. Freeing the neck whenever the ball was within 2 m (session 20's "scan") also took
 # the eyes off balls still rolling in, and kick-off passes were lost; a hold has the ball under control.
-LOOK_MATES = "mates"
+LOOK_MATES: Literal["mates"] = "mates"
 LOW_CONF = 0.9  # teammates known better than this need no look
-Gaze = str | tuple[float, float] | None
+Gaze = Literal["round", "mates"] | tuple[float, float] | None
 MAX_NECK_MOMENT = 180.0
 GOALIE_X = (-52.0, -42.0)  # goalie stays in this band in front of its goal line ...
 GOALIE_Y = (-9.0, 9.0)  # ... and within the goal-area width (+ margin)
@@ -452,8 +452,8 @@ class Agent:
         return f"(turn {_fmt(moment)})", normalize_angle(v.body + moment / scale)
 
     def _neck(self, v: View, body_after: float) -> str | None:
-        """``(turn_neck A)`` pointing the head at the ball (sweeping when unknown or looking round); None if
-        aligned."""
+        """``(turn_neck A)`` for this cycle's gaze: the ball (a marker's man too, the teammate known least
+        while holding; sweeping when the ball is unknown or looking round); None if aligned."""
         gaze = self._gaze
         if v.ball is None or gaze == LOOK_ROUND:
             if abs(normalize_angle(body_after - v.body)) >= SEARCH_BODY_TURN:
