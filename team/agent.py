@@ -459,8 +459,7 @@ class Agent:
             if abs(normalize_angle(body_after - v.body)) >= SEARCH_BODY_TURN:
                 want = 0.0  # the body sweeps (a view width a see); a moving neck as well would alias with it
             else:
-                want = SEARCH_NECKS[self._scan % len(SEARCH_NECKS)]
-                self._scan += 1
+                want = self._sweep_neck()
         else:
             bx, by = v.ball[0] + v.ball_vel[0], v.ball[1] + v.ball_vel[1]
             ang = math.atan2(by - v.y - v.vy, bx - v.x - v.vx) * RAD
@@ -485,10 +484,12 @@ class Agent:
             rel = normalize_angle(math.atan2(t.y - v.y, t.x - v.x) * RAD - body_after)
             if abs(rel) <= NECK_MAX + half:
                 best, want = t.conf, clamp(rel, NECK_MIN, NECK_MAX)
-        if want is None:
-            want = SEARCH_NECKS[self._scan % len(SEARCH_NECKS)]
-            self._scan += 1
-        return want
+        return self._sweep_neck() if want is None else want
+
+    def _sweep_neck(self) -> float:
+        """The next neck angle of the search sweep (SEARCH_NECKS, one a cycle)."""
+        self._scan += 1
+        return SEARCH_NECKS[(self._scan - 1) % len(SEARCH_NECKS)]
 
     def _watch_neck(self, v: View, body_after: float, ball_neck: float, man_at: tuple[float, float]) -> float:
         """A marker's neck: the ball and his man in one look when both fit in the view cone, else each every

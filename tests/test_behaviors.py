@@ -251,11 +251,6 @@ def test_our_restart_nearest_player_goes_to_the_ball_and_kicks_within_the_limit(
     assert kicked is not None and kicked < 80  # well before drop_ball_time (100 cycles)
 
 
-def _neck_of(cmds: list[str]) -> float | None:
-    necks = [float(c[11:-1]) for c in cmds if c.startswith("(turn_neck ")]
-    return necks[0] if necks else None
-
-
 def test_the_holder_looks_at_the_teammate_he_knows_least() -> None:
     """Holding the ball at his feet (opponents 8 m ahead, nothing better to do) the neck turns to the
     teammate known least that it can bring into view, not to the ball straight ahead; when every teammate is
@@ -267,20 +262,22 @@ def test_the_holder_looks_at_the_teammate_he_knows_least() -> None:
         return tuple(PlayerInfo(u, d, y, 1.0) for u, y in ((4, -4.0), (5, 0.0), (6, 4.0)))
 
     a = agent(8)
-    cmds = a.decide_view(view(ball=(0.6, 0.0), teammates=(stale, fresh), opponents=opps(8.0)))
+    v = view(ball=(0.6, 0.0), teammates=(stale, fresh), opponents=opps(8.0))
+    cmds = a.decide_view(v)
     assert a.last_action == "hold" and cmds[0] == "(turn 0)", cmds
-    assert _neck_of(cmds) == pytest.approx(89.9)
+    assert _neck_dir(v, cmds) == pytest.approx(89.9)
     a = agent(8)
     sweep = set()
     for _ in range(3):
-        cmds = a.decide_view(view(ball=(0.6, 0.0), teammates=(fresh,), opponents=opps(8.0),
-                                  neck=0.0))
+        v = view(ball=(0.6, 0.0), teammates=(fresh,), opponents=opps(8.0), neck=0.0)
+        cmds = a.decide_view(v)
         assert a.last_action == "hold", cmds
-        sweep.add(round(_neck_of(cmds) or 0.0))
+        sweep.add(round(_neck_dir(v, cmds)))
     assert sweep == {0, 90, -90}
     a = agent(8)
-    cmds = a.decide_view(view(ball=(0.6, 0.0), teammates=(stale, fresh), opponents=opps(3.0)))
-    assert a.last_action == "pass" and (_neck_of(cmds) or 0.0) < 60.0, cmds
+    v = view(ball=(0.6, 0.0), teammates=(stale, fresh), opponents=opps(3.0))
+    cmds = a.decide_view(v)
+    assert a.last_action == "pass" and _neck_dir(v, cmds) < 60.0, cmds
 
 
 def test_a_ball_rolling_in_is_watched_not_the_teammates() -> None:
@@ -288,12 +285,11 @@ def test_a_ball_rolling_in_is_watched_not_the_teammates() -> None:
     looked away from such balls and lost the kick-off pass)."""
     stale = PlayerInfo(9, -5.0, 20.0, 0.3)
     a = agent(8)
-    cmds = a.decide_view(view(ball=(1.0, -1.2), ball_vel=(-0.3, 0.3), teammates=(stale,)))
+    v = view(ball=(1.0, -1.2), ball_vel=(-0.3, 0.3), teammates=(stale,))
+    cmds = a.decide_view(v)
     assert a.last_action != "hold"
-    neck = _neck_of(cmds)
-    body = cmd_of(cmds)[1][0] if cmds[0].startswith("(turn ") else 0.0
     ball_dir = math.degrees(math.atan2(-1.2 + 0.3, 1.0 - 0.3))
-    assert (neck or 0.0) + body == pytest.approx(ball_dir, abs=5.0), cmds
+    assert _neck_dir(v, cmds) == pytest.approx(ball_dir, abs=5.0), cmds
 
 
 @pytest.mark.parametrize("mode", ["free_kick_l", "kick_in_l", "goal_kick_l"])
