@@ -6,7 +6,7 @@ import math
 import re
 
 import pytest
-from hypothesis import given, settings
+from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 from team.landmarks import landmarks_for_side, line_normals_for_side
@@ -123,8 +123,10 @@ def test_localize_error_bound(x, y, head):
     flags = synth_flags(x, y, head)
     line = synth_line(x, y, head)
     lh = None if line is None else head_from_line(line[1], line[2], line_normals_for_side("l")[line[0]])
+    # nearly always the outer flags give two, but not everywhere: at (52, 30) facing +x only "f r b 30" is in
+    # the 120 deg cone (hypothesis found it); one flag needs a head (test_localize_one_flag_needs_a_head)
+    assume(len(flags) >= 2)
     pose = localize(_obs(flags), lh, None)
-    assert len(flags) >= 2  # the outer flags make sure of that
     assert pose is not None
     err = math.hypot(pose.x - x, pose.y - y)
     # typical poses (3+ landmarks): 0.3 m / 1.5 deg; two near landmarks only (facing a touchline): looser
@@ -138,6 +140,7 @@ def test_localize_error_bound(x, y, head):
 def test_localize_right_side_own_frame(x, y, head):
     """A right-side player: observations are absolute, the result must be the negated pose (own frame)."""
     flags = synth_flags(x, y, head)
+    assume(len(flags) >= 2)  # one flag needs a head (see test_localize_error_bound)
     pose = localize(_obs(flags, "r"), None, None)
     assert pose is not None
     assert math.hypot(pose.x + x, pose.y + y) < 0.3
