@@ -31,6 +31,7 @@ from team.geometry import DEG, RAD, clamp, normalize_angle
 from team.landmarks import GOAL_HALF_WIDTH, PITCH_HALF_LENGTH, PITCH_HALF_WIDTH
 from team.skills import intercept as ic
 from team.skills.move_to import move_to
+from team.skills.neck import body_relative
 from team.tactics import block as bk
 from team.tactics.snapshot import Action, PlayerInfo
 from team.world.last_kick import KICK_SAY, OURS, SELF, LastKick, kicker_of_jump
@@ -462,8 +463,7 @@ class Agent:
                 want = self._sweep_neck()
         else:
             bx, by = v.ball[0] + v.ball_vel[0], v.ball[1] + v.ball_vel[1]
-            ang = math.atan2(by - v.y - v.vy, bx - v.x - v.vx) * RAD
-            want = clamp(normalize_angle(ang - body_after), NECK_MIN, NECK_MAX)
+            want = clamp(self._seen_from_next(v, body_after, bx, by), NECK_MIN, NECK_MAX)
             if isinstance(gaze, tuple) and math.hypot(bx - v.x, by - v.y) > WATCH_BALL_DIST:
                 want = self._watch_neck(v, body_after, want, gaze)
             elif gaze == LOOK_MATES:
@@ -481,10 +481,15 @@ class Agent:
         for t in v.teammates:
             if t.goalie or t.conf >= best:
                 continue
-            rel = normalize_angle(math.atan2(t.y - v.y, t.x - v.x) * RAD - body_after)
+            rel = self._seen_from_next(v, body_after, t.x, t.y)
             if abs(rel) <= NECK_MAX + half:
                 best, want = t.conf, clamp(rel, NECK_MIN, NECK_MAX)
         return self._sweep_neck() if want is None else want
+
+    @staticmethod
+    def _seen_from_next(v: View, body_after: float, px: float, py: float) -> float:
+        """Neck angle (unclamped) at (px, py) from where we are next cycle, with the body after this cycle."""
+        return body_relative(px, py, v.x + v.vx, v.y + v.vy, body_after)
 
     def _sweep_neck(self) -> float:
         """The next neck angle of the search sweep (SEARCH_NECKS, one a cycle)."""
@@ -495,9 +500,7 @@ class Agent:
         """A marker's neck: the ball and his man in one look when both fit in the view cone, else each every
         other cycle. Looking only at the ball, markers lost track of their men (at helios' goals the
         shooter in our box had none of ours within 4-11 m)."""
-        wx, wy = man_at
-        man = math.atan2(wy - v.y - v.vy, wx - v.x - v.vx) * RAD
-        man_neck = clamp(normalize_angle(man - body_after), NECK_MIN, NECK_MAX)
+        man_neck = clamp(self._seen_from_next(v, body_after, *man_at), NECK_MIN, NECK_MAX)
         half = VIEW_HALF.get(v.view_width, 30.0) - WATCH_MARGIN
         if abs(normalize_angle(man_neck - ball_neck)) <= 2.0 * half:
             return clamp(ball_neck + normalize_angle(man_neck - ball_neck) / 2.0, NECK_MIN, NECK_MAX)

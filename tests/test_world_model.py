@@ -12,7 +12,7 @@ from test_move_to import Sim
 
 from team import messages as m
 from team.skills.move_to import move_to
-from team.skills.neck import look_at_ball
+from team.skills.neck import body_relative, look_at_ball
 from team.world import WorldModel
 from team.world.game import split_mode
 
@@ -524,3 +524,14 @@ def test_ball_believed_inside_visible_distance_but_not_reported_is_lost(dist, ne
         assert wm.ball_conf == 0.0 and view_of(wm).ball is None
     else:
         assert wm.ball_conf > 0.5 and view_of(wm).ball is not None
+
+
+@pytest.mark.parametrize(("point", "body", "expected"), [
+    ((0.0, 10.0), 90.0, 0.0), ((-10.0, 0.0), 90.0, 90.0), ((10.0, 0.0), 90.0, -90.0),
+    ((3.0, 3.0), -135.0, 180.0), ((1.0, 1.0), 0.0, 45.0),
+])
+def test_body_relative_is_the_neck_angle_that_looks_at_a_point(point, body, expected) -> None:
+    """Seen from the origin: the point's direction (atan2 in the server's frame, degrees) minus the body
+    angle, wrapped to (-180, 180]."""
+    got = body_relative(point[0], point[1], 0.0, 0.0, body)
+    assert abs(((got - expected) + 180.0) % 360.0 - 180.0) < 1e-9

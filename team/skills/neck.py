@@ -16,11 +16,16 @@ MAX_NECK = 90.0
 LOST_CONF = 0.25  # below this ball confidence we scan
 
 
+def body_relative(px: float, py: float, sx: float, sy: float, body: float) -> float:
+    """Direction (deg, -180..180) of (px, py) seen from (sx, sy), relative to the body angle `body`: the neck
+    angle that looks at it, before the neck's limits."""
+    return normalize_angle(math.atan2(py - sy, px - sx) * RAD - body)
+
+
 def neck_turn_to(px: float, py: float, sx: float, sy: float, body: float, neck: float,
                  max_neck: float = MAX_NECK) -> float:
     """turn_neck moment pointing the head at (px, py) from (sx, sy) with body `body`, within range."""
-    rel = normalize_angle(math.atan2(py - sy, px - sx) * RAD - body)
-    target = min(max(rel, -max_neck), max_neck)
+    target = min(max(body_relative(px, py, sx, sy, body), -max_neck), max_neck)
     return target - neck
 
 
