@@ -33,6 +33,7 @@ from team.skills import intercept as ic
 from team.skills.move_to import move_to
 from team.skills.neck import body_relative
 from team.tactics import block as bk
+from team.tactics import get_open as go
 from team.tactics.snapshot import Action, PlayerInfo
 from team.world.last_kick import KICK_SAY, OURS, SELF, LastKick, kicker_of_jump
 
@@ -377,6 +378,8 @@ class Agent:
         self.forward_rows = tuple(i for i, r in enumerate(roles) if i != 0 and r.type == "FW")
         mids = {i for i, r in enumerate(roles) if i != 0 and r.type == "MF"}
         self.deep_marker_rows = tuple(sorted(set(self.marker_rows) | mids))
+        self.open_rows = tuple(sorted(set(self.forward_rows) | mids))  # they get open for a pass
+        self._open_offset = 0  # the get_open offset chosen last cycle
         self._cache_key: tuple[int, float, float] | None = None
         self._cache_target = (0.0, 0.0)
         self._cache_all: Any = None
@@ -1032,6 +1035,15 @@ class Agent:
         self.last_action = "wait"
         return self._turn_to(v, ball[0], ball[1])[0]
 
+    def _get_open(self, v: View, ball: tuple[float, float], tx: float, ty: float,
+                  lateral: bool) -> tuple[float, float]:
+        """Our waiting spot moved (up to 6 m) to where a pass from the ball gets through (get_open)."""
+        opps = [(o.x, o.y) for o in v.opponents if o.conf >= nb.MIN_CONF]
+        max_x = nb.our_offside_line(v.opponents, ball[0]) - nb.OFFSIDE_MARGIN
+        x, y, self._open_offset = go.open_spot(min(tx, max_x), ty, ball, opps, max_x, self._open_offset,
+                                               lateral)
+        return x, y
+
     def _press_rank(self, v: View, ball: tuple[float, float]) -> int:
         """How many goal-side field teammates are nearer the ball than we are (the chaser may be one)."""
         mine = math.hypot(ball[0] - v.x, ball[1] - v.y)
@@ -1090,6 +1102,8 @@ class Agent:
             if attack and kind == "play" and self.row in self.forward_rows and bp[0] > FORWARD_LINE_BALL_X:
                 tx, ty = nb.on_the_line(tx, ty, v.opponents, bp[0])
                 tag = "line"
+            if attack and kind == "play" and self.row in self.open_rows and tag != "mark":
+                tx, ty = self._get_open(v, bp, tx, ty, tag == "line")
             if their_setplay:
                 tx, ty = sp.keep_clear(tx, ty, ball, base)
             if base not in ("goal_kick", "kick_in", "corner_kick") or not ours:

@@ -1342,3 +1342,36 @@ def test_field_player_leaves_a_catchable_ball_to_the_goalie_then_plays_it() -> N
              mate_kick_time=99)
     b.decide_view(v)
     assert b.last_action != "leave_to_goalie"
+
+
+def test_a_midfielder_gets_open_when_we_have_the_ball() -> None:
+    """Our man 7 has the ball at (0, 0); midfielder 8's formation spot (-18, 20) is behind an opponent in the
+    lane: he waits within 6 m of it where the lane (team.tactics.get_open's race) is clearer. With their
+    ball he marks that man instead."""
+    from team.tactics import get_open as go
+
+    forms, _back, holder = _line_scene()
+    spot, cover = (-18.0, 20.0), PlayerInfo(4, -9.0, 10.5)
+    mf = Agent(forms, unum=8, positioning_only=False)
+    mf.decide_view(view(x=spot[0], y=spot[1], ball=(0.0, 0.0), opponents=(cover,), teammates=(holder,)))
+    tx, ty = mf.last_target
+    assert 0.5 < math.hypot(tx - spot[0], ty - spot[1]) <= max(go.RADII) + 1e-6
+    lane = go.lane_margin(0.0, 0.0, tx, ty, [(cover.x, cover.y)])
+    assert lane > go.lane_margin(0.0, 0.0, *spot, [(cover.x, cover.y)]) + 1.0
+    theirs = Agent(forms, unum=8, positioning_only=False)
+    theirs.decide_view(view(x=spot[0], y=spot[1], ball=(0.0, 0.0), teammates=(mate(6, -4.0, 0.0),),
+                            opponents=(cover, PlayerInfo(9, 0.4, 0.0))))
+    assert theirs.last_action == "mark"  # (he marks the man instead of getting away from him)
+    assert math.hypot(theirs.last_target[0] - tx, theirs.last_target[1] - ty) > 1.0
+
+
+def test_a_marker_is_not_moved_off_his_man_by_getting_open() -> None:
+    """The race says theirs while the memory still says ours (attack): a midfielder marking in our third
+    stays goal-side of his man; getting open is only for the formation spot."""
+    forms, _back, _holder = _line_scene()
+    man = PlayerInfo(4, -36.0, 20.0)
+    mf = Agent(forms, unum=8, positioning_only=False)
+    v = view(x=-34.0, y=19.0, ball=(-30.0, -5.0), opponents=(man, PlayerInfo(9, -29.6, -5.0)))
+    mf._positioning(v, (-30.0, -5.0), "play_on", None, our_ball=False, attack=True)
+    assert mf.last_action == "mark"
+    assert mf.last_target == pytest.approx(nb.mark_point_of(man.x, man.y))
