@@ -104,6 +104,7 @@ KICK_PRED_CYCLES = 10  # cycles our own kick's prediction replaces an unseen bal
 # a field player leaves a ball our goalie may catch to him at most this many cycles in a row (the goalie's
 # picture of who kicked last may differ from his: then nobody would play it)
 LEAVE_MAX = 2
+CALL_CYCLES = 20  # cycles a pass announced to us keeps us chasing it
 HOLD_MAX = 3  # after this many holds in a row the ball must be played (holding on gives pressers time)
 DRIBBLE_FOLLOW = 2  # cycles after a dribble kick spent running after the ball, not kicking it
 FOLLOW_AHEAD = 2  # ... towards where it will be this many cycles later
@@ -166,6 +167,7 @@ class View(NamedTuple):
     mate_kick_time: int = -1  # cycle of the latest kick a teammate announced (team.world.last_kick)
     frozen: int = 0  # cycles our body stays frozen (after a tackle or a charged foul: turns and dashes void)
     half: int = 1  # 1, 2 the normal halves, 3+ extra (who kicks off: left in odd halves, right in even ones)
+    called_time: int = -1  # cycle of the latest pass a teammate announced to us (KICK_SAY + our unum)
 
 
 UNKNOWN_NEAR = 4.0  # m: unnamed players this near count as opponents (see _opponents_of)
@@ -198,7 +200,7 @@ def view_of(world: Any) -> View:
         float(getattr(world, "capacity", 1e9)), _half_left(world),
         getattr(world, "type_params", None), int(getattr(world.me, "type_id", 0)), mates,
         int(world.time), int(getattr(world, "mate_kick_time", -1)), int(getattr(world.me, "frozen", 0)),
-        int(getattr(world, "half", 1)),
+        int(getattr(world, "half", 1)), int(getattr(world, "called_time", -1)),
     )  # fmt: skip
 
 
@@ -400,6 +402,7 @@ class Agent:
         self._prev_ball_pos: tuple[float, float] | None = None
         self._kick_pred: tuple[tuple[float, float], tuple[float, float]] | None = None
         self._intent: Intent | None = None  # the multi-kick action under way
+        self._call = 0  # this cycle's pass receiver, announced with our kick (0: none)
         self._holds = 0  # consecutive with-ball decisions that held the ball
         self._follow_until = -1  # after a dribble kick: run after the ball until this cycle
         # this cycle's wish for the head, set by the body behaviour and read by _neck / _view_cmd: None = the
@@ -533,6 +536,7 @@ class Agent:
         self._p = v.params or self.body
         self._cycle += 1
         self._gaze = None
+        self._call = 0
         v = self._with_own_kick(v)
         if v.ball is not None:
             self._searching = 0
@@ -593,7 +597,8 @@ class Agent:
         if not self.goalie and self._announce(v, body_cmd, jump):
             # our goalie must not catch what we kicked (back-pass rule). Quoted: the server takes an unquoted
             # say message to the end of the datagram, and the neck, view and (done) after it were lost
-            out.append(f'(say "{KICK_SAY}")')
+            call = self._call if body_cmd.startswith("(kick") else 0
+            out.append(f'(say "{KICK_SAY}{call or ""}")')
         return out
 
     def _with_own_kick(self, v: View) -> View:
@@ -813,7 +818,7 @@ class Agent:
             first = r.me < r.opp or (dist < GOALIE_RUSH and r.me <= r.opp + 1)
             chaser = first and gk.in_our_area(fx, fy, 1.0)
         else:
-            chaser = nb.i_chase(r, self.unum)
+            chaser = nb.i_chase(r, self.unum) or self._called(v, r)
         if not self.goalie and r.opp <= r.me:
             # before chasing: the chaser is the one who usually gets within tackling range of a dribbler
             # (he never tackled: 3 tackles of ours in a half while helios dribbled through our middle)
@@ -896,6 +901,8 @@ class Agent:
         self._holds = self._holds + 1 if action.kind == "hold" else 0
         if action.kind == "hold" and action.score > -1.0:  # (-1: no legal kick, the clear below)
             self._gaze = LOOK_MATES
+        if action.kind in ("pass", "through") and action.receiver > 0:
+            self._call = action.receiver
         self._intent = None
         if action.score <= -1.0 and action.kind == "hold":
             cmd = wb.clear_kick(v.x, v.y, v.body, ball, v.ball_vel, self._p, v.vx, v.vy)
@@ -1043,6 +1050,14 @@ class Agent:
         x, y, self._open_offset = go.open_spot(min(tx, max_x), ty, ball, opps, max_x, self._open_offset,
                                                lateral)
         return x, y
+
+    def _called(self, v: View, r: nb.Race) -> bool:
+        """A teammate has passed to us within CALL_CYCLES (his kick announcement named us) and nobody of ours
+        has the ball: we go for it even when the race says a teammate is faster. Through passes were lost
+        0.6-0.8 of the time, often with the receiver standing still (helios halves, session 22)."""
+        if v.called_time < 0 or v.time - v.called_time > CALL_CYCLES or r.me >= ic.NEVER:
+            return False
+        return not (r.mate == 0 and r.me > 0)
 
     def _press_rank(self, v: View, ball: tuple[float, float]) -> int:
         """How many goal-side field teammates are nearer the ball than we are (the chaser may be one)."""

@@ -1375,3 +1375,22 @@ def test_a_marker_is_not_moved_off_his_man_by_getting_open() -> None:
     mf._positioning(v, (-30.0, -5.0), "play_on", None, our_ball=False, attack=True)
     assert mf.last_action == "mark"
     assert mf.last_target == pytest.approx(nb.mark_point_of(man.x, man.y))
+
+
+def test_the_called_receiver_goes_for_the_pass_though_a_teammate_is_nearer() -> None:
+    """A ball rolling between two of ours, the other one nearer: without a call 10 keeps his place; when
+    the kicker's announcement named him within CALL_CYCLES he chases it; later he leaves it again."""
+    from team.agent import CALL_CYCLES
+
+    ball, vel = (10.0, 0.0), (1.5, 0.0)
+    near = mate(11, 16.0, 2.0)
+
+    def act(called: int, time: int = 100) -> str:
+        a = agent(10)
+        a.decide_view(view(x=14.0, y=-10.0, ball=ball, ball_vel=vel, teammates=(near,), time=time,
+                           called_time=called))
+        return a.last_action
+
+    assert act(-1) != "chase"
+    assert act(99) == "chase"
+    assert act(100 - CALL_CYCLES - 1) != "chase"

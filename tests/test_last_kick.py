@@ -212,3 +212,22 @@ def test_a_tackle_is_announced_next_cycle_only_if_it_moved_the_ball(moved: bool)
     vel = (2.0, 0.5) if moved else (0.3 * 0.94, 0.0)
     nxt = a.decide_view(view(ball=(-29.7, 0.0), ball_vel=vel, time=51, **here))
     assert any(c.startswith("(say") for c in nxt) is moved
+
+
+def test_a_pass_names_its_receiver_in_the_kick_announcement() -> None:
+    """A pass (a teammate free 12 m ahead, nobody else about) says KICK_SAY + his unum; the world model
+    takes any such message as a teammate's kick, and as a call when it names us."""
+    a = Agent({"before_kick_off": Linear(0.0), "normal": Linear()}, unum=5, goalie=False,
+              positioning_only=False)  # fmt: skip
+    mate = PlayerInfo(9, 12.0, 0.0, 1.0)
+    cmds = a.decide_view(view(x=0.0, y=0.0, ball=(0.5, 0.0), time=10, teammates=(mate,)))
+    assert a.last_action in ("pass", "through"), a.last_action
+    assert cmds[0].startswith("(kick") and cmds[-1] == f'(say "{KICK_SAY}9")'
+    for me, called in ((9, 9), (8, -1)):
+        w = WorldModel("DelaunayFC", side="l", unum=me)
+        w.update_hear(Hear(11, "our", 30.0, 5, f"{KICK_SAY}9", True))
+        assert w.mate_kick_time == 10 and w.called_time == (10 if called > 0 else -1)
+    w = WorldModel("DelaunayFC", side="l", unum=9)
+    for junk in ("k99", "kx", "hi", "k0"):
+        w.update_hear(Hear(20, "our", 30.0, 5, junk, True))
+    assert w.mate_kick_time == -1 and w.called_time == -1

@@ -13,6 +13,17 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 KICK_SAY = "k"  # the say message of a teammate who has just kicked or tackled the ball
+# ... followed by the receiver's unum when the kick is a pass or through pass ("k9"): the receiver goes for it
+
+
+def kick_call(message: str | None) -> int | None:
+    """The receiver a kick announcement calls (0: a kick without a call), None when it is no announcement."""
+    if message is None or not message.startswith(KICK_SAY):
+        return None
+    rest = message[len(KICK_SAY):]
+    if not rest:
+        return 0
+    return int(rest) if rest.isdigit() and 1 <= int(rest) <= 11 else None
 OURS, THEIRS, SELF = "ours", "theirs", "self"
 
 OPP_REACH = 1.4  # m: an opponent this near the ball kicked it (kickable area about 1.1 m plus sight noise)

@@ -17,7 +17,7 @@ from team.landmarks import angle_from_absolute, from_absolute, landmarks_for_sid
 from team.params import PlayerType, ServerParams
 from team.world.ball import BallModel
 from team.world.game import GameState
-from team.world.last_kick import KICK_SAY
+from team.world.last_kick import kick_call
 from team.world.localization import head_from_line, localize
 from team.world.players import PlayersModel, PlayerTrack
 from team.world.self_model import SelfModel
@@ -94,6 +94,7 @@ class WorldModel:
         self.cycle = 0  # sense_body counter: advances also while the server clock stands
         self.heard: list[m.Hear] = []
         self.mate_kick_time = -1  # cycle of the latest kick a teammate announced (back-pass rule)
+        self.called_time = -1  # cycle of the latest pass a teammate announced to us ("k" + our unum)
         self._set_side(side)
 
     # ---- configuration ------------------------------------------------------------------
@@ -276,9 +277,12 @@ class WorldModel:
             elif self.game.dead_ball:
                 self.ball.stop()
         else:
-            if h.sender == "our" and h.message == KICK_SAY and h.unum != self.unum:
+            call = kick_call(h.message) if h.sender == "our" and h.unum != self.unum else None
+            if call is not None:
                 # the server delivers players' says at the end of the cycle, stamped with the next one
                 self.mate_kick_time = max(self.mate_kick_time, h.time - 1)
+                if call == self.unum:
+                    self.called_time = max(self.called_time, h.time - 1)
             self.heard.append(h)
 
     def update_fullstate(self, fs: m.FullState) -> None:
