@@ -14,6 +14,14 @@ from dataclasses import dataclass, field
 
 KICK_SAY = "k"  # the say message of a teammate who has just kicked or tackled the ball
 # ... followed by the receiver's unum when the kick is a pass or through pass ("k9"): the receiver goes for it
+OURS, THEIRS, SELF = "ours", "theirs", "self"
+
+OPP_REACH = 1.4  # m: an opponent this near the ball kicked it (kickable area about 1.1 m plus sight noise)
+SETTLE = 3  # cycles after our kick in which an inferred opponent's kick is taken for the ball model settling
+MIN_KICK_SPEED = 0.5  # m/cycle: slower after the jump is a collision or a stop, which the rule ignores
+
+
+_ORDER = {THEIRS: 0, OURS: 1, SELF: 1}  # within one cycle the server's order is unknown: ours counts as later
 
 
 def kick_call(message: str | None) -> int | None:
@@ -24,14 +32,6 @@ def kick_call(message: str | None) -> int | None:
     if not rest:
         return 0
     return int(rest) if rest.isdigit() and 1 <= int(rest) <= 11 else None
-OURS, THEIRS, SELF = "ours", "theirs", "self"
-
-OPP_REACH = 1.4  # m: an opponent this near the ball kicked it (kickable area about 1.1 m plus sight noise)
-SETTLE = 3  # cycles after our kick in which an inferred opponent's kick is taken for the ball model settling
-MIN_KICK_SPEED = 0.5  # m/cycle: slower after the jump is a collision or a stop, which the rule ignores
-
-
-_ORDER = {THEIRS: 0, OURS: 1, SELF: 1}  # within one cycle the server's order is unknown: ours counts as later
 
 
 @dataclass
