@@ -4,7 +4,7 @@ him past the opponents, and where he has room when it does.
 Against helios our holders in midfield held the ball (half their decisions there) because every teammate
 ahead stood in a covered lane: the formation spot ignores where the opponents are. The lane test is the
 reach race in its simplest form: an opponent cuts a pass out if he can step across its path before the ball
-gets there, the ball covering about twice his distance in that time.
+gets there, the ball covering about 2.5 times his distance in that time (LANE_RATIO).
 """
 
 from __future__ import annotations
