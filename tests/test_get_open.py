@@ -35,6 +35,21 @@ def test_lane_margin_is_the_least_margin_along_the_path(bx, by, px, py, ox, oy) 
     assert got == pytest.approx(min(go.LANE_CAP, brute_margin((bx, by), (px, py), (ox, oy))), abs=0.01)
 
 
+near = st.floats(-12.0, 12.0)
+
+
+@settings(max_examples=300, deadline=None)
+@given(coord, coord, coord, coord, coord, coord, st.lists(st.tuples(near, near), max_size=11))
+def test_spot_score_is_lane_plus_room_minus_drift(bx, by, px, py, tx, ty, rel) -> None:
+    """The one-walk score against its parts computed apart: the worst single-opponent lane, the nearest
+    opponent's distance (brute force), the drift. Opponents are placed round the spot, where room counts."""
+    opps = [(px + dx, py + dy) for dx, dy in rel]
+    lane = min([go.LANE_CAP, *(go.lane_margin(bx, by, px, py, [o]) for o in opps)])
+    room = min([go.SPACE_CAP, *(math.dist(o, (px, py)) for o in opps)])
+    want = lane + go.SPACE_WEIGHT * room - go.DRIFT_WEIGHT * math.dist((px, py), (tx, ty))
+    assert go.spot_score(bx, by, px, py, tx, ty, opps) == pytest.approx(want, abs=1e-9)
+
+
 def test_an_opponent_behind_the_kicker_does_not_close_the_lane() -> None:
     assert go.lane_margin(0.0, 0.0, 15.0, 0.0, [(-2.0, 0.5)]) == go.LANE_CAP
     assert go.lane_margin(0.0, 0.0, 15.0, 0.0, [(7.0, 0.5)]) < 0.0

@@ -30,20 +30,24 @@ MIN_PASS, MAX_PASS = 5.0, 40.0  # m from the ball: nearer is no pass, farther no
 FIELD_X, FIELD_Y = 51.0, 32.0
 
 
-def lane_margin(bx: float, by: float, px: float, py: float, opps: Sequence[tuple[float, float]]) -> float:
-    """Metres to spare for the worst opponent in a pass from (bx, by) to (px, py): the least, over the points
-    q of the ball's path, of his distance to q minus REACH and LANE_RATIO times the ball's way to q (negative:
-    he gets there first). Opponents behind the kicker are left out (the ball is gone before they turn)."""
+def _lane_and_room(bx: float, by: float, px: float, py: float,
+                   opps: Sequence[tuple[float, float]]) -> tuple[float, float]:
+    """(lane margin, room) of a pass from (bx, by) to (px, py) in one walk over the opponents (the search's
+    hot loop: 17 spots x 11 opponents a cycle for each player who gets open)."""
     dx, dy = px - bx, py - by
     length = math.hypot(dx, dy)
     if length < 1e-9:
-        return LANE_CAP
-    ux, uy = dx / length, dy / length
-    worst = LANE_CAP
+        ux = uy = 0.0
+    else:
+        ux, uy = dx / length, dy / length
+    worst, room = LANE_CAP, SPACE_CAP
     for ox, oy in opps:
+        d_spot = math.hypot(ox - px, oy - py)
+        if d_spot < room:
+            room = d_spot
         rx, ry = ox - bx, oy - by
         along = rx * ux + ry * uy
-        if along <= 0.0:
+        if length < 1e-9 or along <= 0.0:
             continue
         perp = abs(rx * uy - ry * ux)
         # d/ds (hypot(perp, s - along) - r s) = 0 at s = along + r perp / k (k = sqrt(1 - r^2)): the least is
@@ -51,21 +55,23 @@ def lane_margin(bx: float, by: float, px: float, py: float, opps: Sequence[tuple
         if along + LANE_RATIO * perp / _K < length:
             m = perp * _K - LANE_RATIO * along - REACH
         else:
-            m = math.hypot(ox - px, oy - py) - LANE_RATIO * length - REACH
+            m = d_spot - LANE_RATIO * length - REACH
         if m < worst:
             worst = m
-    return worst
+    return worst, room
+
+
+def lane_margin(bx: float, by: float, px: float, py: float, opps: Sequence[tuple[float, float]]) -> float:
+    """Metres to spare for the worst opponent in a pass from (bx, by) to (px, py): the least, over the points
+    q of the ball's path, of his distance to q minus REACH and LANE_RATIO times the ball's way to q (negative:
+    he gets there first). Opponents behind the kicker are left out (the ball is gone before they turn)."""
+    return _lane_and_room(bx, by, px, py, opps)[0]
 
 
 def spot_score(bx: float, by: float, px: float, py: float, tx: float, ty: float,
                opps: Sequence[tuple[float, float]]) -> float:
     """How good (px, py) is to receive a pass from the ball for a player whose formation spot is (tx, ty)."""
-    space = SPACE_CAP
-    for ox, oy in opps:
-        d = math.hypot(ox - px, oy - py)
-        if d < space:
-            space = d
-    lane = lane_margin(bx, by, px, py, opps)
+    lane, space = _lane_and_room(bx, by, px, py, opps)
     return min(lane, LANE_CAP) + SPACE_WEIGHT * space - DRIFT_WEIGHT * math.hypot(px - tx, py - ty)
 
 
