@@ -1119,6 +1119,8 @@ class Agent:
                 tag = "line"
             if attack and kind == "play" and self.row in self.open_rows and tag != "mark":
                 tx, ty = self._get_open(v, bp, tx, ty, tag == "line")
+            else:
+                self._open_offset = 0  # the sticky choice is of this spell of getting open only
             if their_setplay:
                 tx, ty = sp.keep_clear(tx, ty, ball, base)
             if base not in ("goal_kick", "kick_in", "corner_kick") or not ours:
