@@ -818,7 +818,7 @@ class Agent:
             first = r.me < r.opp or (dist < GOALIE_RUSH and r.me <= r.opp + 1)
             chaser = first and gk.in_our_area(fx, fy, 1.0)
         else:
-            chaser = nb.i_chase(r, self.unum) or self._called(v, r)
+            chaser = nb.i_chase(r, self.unum, self._called(v))
         if not self.goalie and r.opp <= r.me:
             # before chasing: the chaser is the one who usually gets within tackling range of a dribbler
             # (he never tackled: 3 tackles of ours in a half while helios dribbled through our middle)
@@ -1051,13 +1051,12 @@ class Agent:
                                                lateral)
         return x, y
 
-    def _called(self, v: View, r: nb.Race) -> bool:
-        """A teammate has passed to us within CALL_CYCLES (his kick announcement named us) and nobody of ours
-        has the ball: we go for it even when the race says a teammate is faster. Through passes were lost
-        0.6-0.8 of the time, often with the receiver standing still (helios halves, session 22)."""
-        if v.called_time < 0 or v.time - v.called_time > CALL_CYCLES or r.me >= ic.NEVER:
-            return False
-        return not (r.mate == 0 and r.me > 0)
+    @staticmethod
+    def _called(v: View) -> bool:
+        """A teammate has passed to us within CALL_CYCLES (his kick announcement named us): the race lets us
+        go for it even when a teammate is faster. Through passes were lost 0.6-0.8 of the time, often with
+        the receiver standing still (helios halves, session 22)."""
+        return v.called_time >= 0 and v.time - v.called_time <= CALL_CYCLES
 
     def _press_rank(self, v: View, ball: tuple[float, float]) -> int:
         """How many goal-side field teammates are nearer the ball than we are (the chaser may be one)."""

@@ -121,13 +121,14 @@ def held_ball(r: Race, held: bool) -> bool:
     return held
 
 
-def i_chase(r: Race, unum: int) -> bool:
-    """True when we should go for the ball: no teammate is faster (a tie goes to the lower unum)."""
+def i_chase(r: Race, unum: int, called: bool = False) -> bool:
+    """True when we should go for the ball: no teammate is faster (a tie goes to the lower unum), or a
+    teammate's pass was announced to us (``called``) and nobody of ours has it at his feet."""
     if r.me >= ic.NEVER:
         return False
     if r.mate == 0 and r.me > 0:
         return False  # a teammate has it at his feet
-    if r.me < r.mate:
+    if called or r.me < r.mate:
         return True
     return r.me == r.mate and (r.mate_unum == 0 or unum < r.mate_unum)
 

@@ -36,10 +36,9 @@ def _lane_and_room(bx: float, by: float, px: float, py: float,
     hot loop: 17 spots x 11 opponents a cycle for each player who gets open)."""
     dx, dy = px - bx, py - by
     length = math.hypot(dx, dy)
-    if length < 1e-9:
-        ux = uy = 0.0
-    else:
-        ux, uy = dx / length, dy / length
+    if length < 1e-9:  # no pass: every lane is open, only the room counts
+        return LANE_CAP, min([SPACE_CAP, *(math.hypot(ox - px, oy - py) for ox, oy in opps)])
+    ux, uy = dx / length, dy / length
     worst, room = LANE_CAP, SPACE_CAP
     for ox, oy in opps:
         d_spot = math.hypot(ox - px, oy - py)
@@ -47,7 +46,7 @@ def _lane_and_room(bx: float, by: float, px: float, py: float,
             room = d_spot
         rx, ry = ox - bx, oy - by
         along = rx * ux + ry * uy
-        if length < 1e-9 or along <= 0.0:
+        if along <= 0.0:
             continue
         perp = abs(rx * uy - ry * ux)
         # d/ds (hypot(perp, s - along) - r s) = 0 at s = along + r perp / k (k = sqrt(1 - r^2)): the least is
