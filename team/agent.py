@@ -35,6 +35,7 @@ from team.skills.neck import body_relative
 from team.tactics import block as bk
 from team.tactics import get_open as go
 from team.tactics.snapshot import Action, PlayerInfo
+from team.tactics.valuation import HAND, Valuation
 from team.world.last_kick import KICK_SAY, OURS, SELF, LastKick, kicker_of_jump
 
 log = logging.getLogger(__name__)
@@ -355,10 +356,12 @@ class Agent:
         goalie: bool = False,
         body: BodyParams = DEFAULT_BODY,
         positioning_only: bool | None = None,
+        valuation: Valuation = HAND,
     ) -> None:
         if not 1 <= unum <= 11:
             raise ValueError(f"uniform number must be 1..11, got {unum}")
         self.unum = unum
+        self.valuation = valuation  # what the with-ball decision weighs (team.tactics.valuation)
         self.row = unum - 1
         self.goalie = goalie
         self.body = body
@@ -891,7 +894,7 @@ class Agent:
                            self.unum, self._p, self.goalie, types=v.types, ptype=v.ptype,
                            mate_types=v.mate_types)
         # the goalie never holds: he plays the ball away at once (see candidates.generate)
-        return wb.choose(snap, allow_hold=self._holds < HOLD_MAX and not self.goalie)
+        return wb.choose(snap, allow_hold=self._holds < HOLD_MAX and not self.goalie, val=self.valuation)
 
     def _carry_out(self, v: View, ball: tuple[float, float], mode: str, action: Action, single: bool,
                    done: int = 0) -> str:

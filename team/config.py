@@ -32,6 +32,7 @@ _TOP_KEYS = {
     "formation_dir": str,
     "formations": dict,
     "substitutions": dict,
+    "possession_value": (str, type(None)),
 }
 _SUB_KEYS = {"before_end": int, "unums": list}
 
@@ -57,6 +58,8 @@ class TeamConfig:
     sub_before_end: int = 1000
     sub_unums: tuple[int, ...] = (2, 3, 6)
     source: Path | None = None
+    # the with-ball decision's possession-value table (team.tactics.valuation); None = the hand-made curves
+    possession_value: Path | None = None
 
     def formation_path(self, situation: str) -> Path:
         """File for ``situation``, falling back to the ``normal`` formation when none is configured."""
@@ -136,6 +139,17 @@ def parse_config(data: Any, source: Path | None = None, formation_dir: Path | No
     for key in SITUATIONS:
         formations.setdefault(key, None)
     before_end, unums = _substitutions(where, data.get("substitutions") or {}, defaults)
+    value_path = None
+    if data.get("possession_value"):
+        value_path = (base / data["possession_value"]).resolve()
+        if not value_path.is_file():
+            raise ConfigError(f"{where}: field 'possession_value': file not found: {value_path}")
+        from team.tactics.valuation import ValuationError, load_valuation
+
+        try:  # checked here, so that the launcher fails once and up front, not eleven players mid-start
+            load_valuation(value_path)
+        except ValuationError as exc:
+            raise ConfigError(f"{where}: field 'possession_value': {exc}") from None
     return TeamConfig(
         team=team,
         host=data.get("host", defaults.host),
@@ -148,6 +162,7 @@ def parse_config(data: Any, source: Path | None = None, formation_dir: Path | No
         sub_before_end=before_end,
         sub_unums=unums,
         source=source,
+        possession_value=value_path,
     )
 
 

@@ -356,6 +356,10 @@ def run_player(args: argparse.Namespace) -> int:
     from team.world.world_model import WorldModel
 
     formations = load_formations(cfg)
+    from team.tactics.valuation import HAND, load_valuation
+
+    # (the config has checked the file already)
+    valuation = load_valuation(cfg.possession_value) if cfg.possession_value else HAND
     if args.connect_on_stdin:
         print("ready", flush=True)
         if not sys.stdin.readline():
@@ -379,7 +383,7 @@ def run_player(args: argparse.Namespace) -> int:
     params = conn.params
     world = WorldModel(team, side=side, unum=unum, goalie=args.goalie, server=params.server,
                        player_types=params.types)  # fmt: skip
-    agent = Agent(formations, unum=unum, goalie=args.goalie)
+    agent = Agent(formations, unum=unum, goalie=args.goalie, valuation=valuation)
     belief = None
     if args.belief_dir:
         from team.replay.belief import BeliefWriter

@@ -14,6 +14,7 @@ from team.geometry import RAD, normalize_angle
 from team.skills.kick import TOLERANCE, kick_command, kick_params, plan_kick, stop_ball
 from team.tactics import Action, Snapshot, decide_with_ball
 from team.tactics.reach import skill_intercept
+from team.tactics.valuation import HAND, Valuation
 
 log = logging.getLogger(__name__)
 
@@ -56,9 +57,9 @@ def pass_targets(mates: Sequence[Any]) -> tuple[Any, ...]:
     return tuple(t for t in mates if not t.goalie and not (t.x < -42.0 and abs(t.y) < 12.0))
 
 
-def choose(snap: Snapshot, allow_hold: bool = True) -> Action:
-    """The best action for the snapshot (the skills' interception model as reach model)."""
-    return decide_with_ball(snap, skill_intercept(snap), allow_hold)
+def choose(snap: Snapshot, allow_hold: bool = True, val: Valuation = HAND) -> Action:
+    """The best action for the snapshot (the skills' interception model as reach model, `val` weighing)."""
+    return decide_with_ball(snap, skill_intercept(snap), allow_hold, val)
 
 
 def kick_step(action: Action, x: float, y: float, vx: float, vy: float, body: float,

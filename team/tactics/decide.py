@@ -1,8 +1,10 @@
 """With-ball decision: evaluate every candidate kick (and holding the ball) and return the best Action.
 
-score = success * gain + (1 - success) * loss, gain = field value where we would own the ball (1 for a goal),
-loss = -LOSS_WEIGHT * danger of the point where an opponent would win it. That is what makes a long clear
-beat a risky short pass deep in our half, and an open forward pass beat a safe sideways one.
+score = success * gain + (1 - success) * loss, gain = the valuation's worth of our ball where we would own
+it (its ``goal`` for a goal), loss = its worth of their ball where an opponent would win it
+(team.tactics.valuation: the hand-made field value and danger, or a table fitted on game logs). That is
+what makes a long clear beat a risky short pass deep in our half, and an open forward pass beat a safe
+sideways one.
 """
 
 from __future__ import annotations
@@ -24,14 +26,13 @@ from team.tactics.evaluate import (
     exit_distance,
     self_reacher,
 )
-from team.tactics.field_value import field_value
 from team.tactics.offside import offside_applies
 from team.tactics.shoot import shot_success
 from team.tactics.snapshot import Action, PlayerInfo, Snapshot
-from team.tactics.tackle import danger_at, in_our_area
+from team.tactics.tackle import in_our_area
+from team.tactics.valuation import GOAL_GAIN, HAND, LOSS_WEIGHT, Valuation
 
-LOSS_WEIGHT = 0.6
-GOAL_GAIN = 2.0  # a goal is worth two units of the best possession (field value <= 1)
+__all__ = ["GOAL_GAIN", "LOSS_WEIGHT", "decide_with_ball", "rank_actions"]
 DRIBBLE_FACTOR = 0.95  # a dribble gains less than the same point reached by a pass (slower, riskier later)
 HOLD_FACTOR = 0.9
 # A pass or through pass that takes the ball back (more than BACK_MIN m) outside our third gains less: the
@@ -80,10 +81,6 @@ class Outcome(NamedTuple):
     gain: float = 0.0  # the success branch's value (field value at the take point, factors applied)
 
 
-def _loss(x: float, y: float) -> float:
-    return -LOSS_WEIGHT * danger_at(x, y)
-
-
 def _horizon_to_exit(ev: Evaluator, c: Candidate, bx: float, by: float, cap: int) -> int:
     """Last whole cycle before the ball leaves the pitch (or cap)."""
     d = exit_distance(bx, by, c.ux, c.uy)
@@ -93,15 +90,15 @@ def _horizon_to_exit(ev: Evaluator, c: Candidate, bx: float, by: float, cap: int
     return max(1, min(cap, int(math.log(q) / math.log(ev.decay))))
 
 
-def _eval_shot(ev: Evaluator, snap: Snapshot, c: Candidate) -> Outcome:
+def _eval_shot(ev: Evaluator, snap: Snapshot, c: Candidate, val: Valuation) -> Outcome:
     delay = float(c.kicks - 1)
     p, t_line, who = shot_success(ev, snap.ball_x, snap.ball_y, c.ty, c.speed, delay)
     if delay > 0.0:  # the ball stays at our feet meanwhile: an opponent there first wins it
         p *= _hold_success(ev, snap.ball_x, snap.ball_y, delay)[0]
-    return Outcome(p, p * GOAL_GAIN + (1.0 - p) * _loss(c.tx, c.ty), (c.tx, c.ty), t_line, 0, who, NEVER)
+    return Outcome(p, p * val.goal + (1.0 - p) * val.loss(c.tx, c.ty), (c.tx, c.ty), t_line, 0, who, NEVER)
 
 
-def _eval_kick(ev: Evaluator, snap: Snapshot, c: Candidate, onside: list[Reacher]) -> Outcome:
+def _eval_kick(ev: Evaluator, snap: Snapshot, c: Candidate, onside: list[Reacher], val: Valuation) -> Outcome:
     """Pass, through pass, dribble or clear: who reaches the rolling ball first, and what that is worth."""
     bx, by = snap.ball_x, snap.ball_y
     if c.kind == "clear":
@@ -118,7 +115,7 @@ def _eval_kick(ev: Evaluator, snap: Snapshot, c: Candidate, onside: list[Reacher
     if t_recv >= NEVER:
         t_opp, who_opp = ev.first_of(ev.opps, bx, by, c.ux, c.uy, c.speed, horizon)
         lost = ev.ball_at(bx, by, c.ux, c.uy, c.speed, t_opp if t_opp < NEVER else horizon)
-        return Outcome(0.0, _loss(*lost), lost, NEVER, 0, who_opp, t_opp)
+        return Outcome(0.0, val.loss(*lost), lost, NEVER, 0, who_opp, t_opp)
     # The receiver takes the ball at his first reach, or lets it run to the target when he gets there in time.
     # A dribbler always collects it at the target: his "first reach" is the ball still at his feet in the next
     # cycle, and valuing that (a kick that gains nothing) made him tap the ball around himself.
@@ -137,7 +134,7 @@ def _eval_kick(ev: Evaluator, snap: Snapshot, c: Candidate, onside: list[Reacher
     if c.kind in ("pass", "through") and recv[0].info is not None:
         conf = 0.4 + 0.6 * min(max(recv[0].info.conf, 0.0), 1.0)
     factor = DRIBBLE_FACTOR if c.kind == "dribble" else 1.0
-    loss = _loss(*ev.ball_at(bx, by, c.ux, c.uy, c.speed, t_opp if t_opp < NEVER else lim))
+    loss = val.loss(*ev.ball_at(bx, by, c.ux, c.uy, c.speed, t_opp if t_opp < NEVER else lim))
     best = None
     risk = KIND_RISK.get(c.kind, 0.0)
     if in_our_area(bx, by, 0.0):
@@ -148,7 +145,7 @@ def _eval_kick(ev: Evaluator, snap: Snapshot, c: Candidate, onside: list[Reacher
         pk = ev.success(margin) * conf
         at = ev.ball_at(bx, by, c.ux, c.uy, c.speed, tk)
         f = factor * BACK_FACTOR if back and at[0] < bx - BACK_MIN else factor
-        gk = field_value(at[0], at[1]) * f
+        gk = val.gain(at[0], at[1]) * f
         sk = pk * gk + (1.0 - pk) * loss
         if best is None or sk > best.score:
             best = Outcome(pk, sk, at, tk, who_recv, who_opp, t_opp, gk)
@@ -166,11 +163,11 @@ def _hold_success(ev: Evaluator, bx: float, by: float, cycles: float) -> tuple[f
     return (1.0 if math.isinf(best) else ev.success(best - cycles)), best, who
 
 
-def _eval_hold(ev: Evaluator, snap: Snapshot) -> Outcome:
+def _eval_hold(ev: Evaluator, snap: Snapshot, val: Valuation) -> Outcome:
     """Keeping the ball where it is: the nearest opponent's reach time against the cycles we need."""
     bx, by = snap.ball_x, snap.ball_y
     p, best, who = _hold_success(ev, bx, by, HOLD_CYCLES)
-    score = p * field_value(bx, by) * HOLD_FACTOR + (1.0 - p) * _loss(bx, by)
+    score = p * val.gain(bx, by) * HOLD_FACTOR + (1.0 - p) * val.loss(bx, by)
     return Outcome(p, score, (bx, by), 0.0, snap.unum, who, best if best < NEVER else NEVER)
 
 
@@ -223,7 +220,7 @@ def _next_snapshot(snap: Snapshot, c: Candidate, o: Outcome) -> Snapshot:
                     play_mode=snap.play_mode, unum=unum, ptype=ptype, types=snap.types)
 
 
-def _look_ahead(snap: Snapshot, out: list[tuple[Candidate | None, Outcome]]) -> None:
+def _look_ahead(snap: Snapshot, out: list[tuple[Candidate | None, Outcome]], val: Valuation) -> None:
     """Re-value the LOOKAHEAD best passes/through passes/dribbles in `out` (in place) by the taker's next
     action: success * max(gain, LOOK_DISCOUNT * next score) + the unchanged loss branch."""
     if snap.play_mode != "play_on":
@@ -232,15 +229,15 @@ def _look_ahead(snap: Snapshot, out: list[tuple[Candidate | None, Outcome]]) -> 
               if c is not None and c.kind in LOOK_KINDS and o.success >= LOOK_MIN_P and o.cycle < NEVER]
     firsts.sort(key=lambda ico: -ico[2].score)
     for i, c, o in firsts[:LOOKAHEAD]:
-        nxt = _evaluate_all(_next_snapshot(snap, c, o), None, allow_hold=False, look=False)
+        nxt = _evaluate_all(_next_snapshot(snap, c, o), None, allow_hold=False, look=False, val=val)
         best = max((o2.score for _, o2 in nxt), default=0.0)
         better = LOOK_DISCOUNT * best - o.gain
         if better > 0.0:
             out[i] = (c, o._replace(score=o.score + o.success * better))
 
 
-def _evaluate_all(snap: Snapshot, intercept: InterceptFn | None,
-                  allow_hold: bool = True, look: bool = True) -> list[tuple[Candidate | None, Outcome]]:
+def _evaluate_all(snap: Snapshot, intercept: InterceptFn | None, allow_hold: bool = True, look: bool = True,
+                  val: Valuation = HAND) -> list[tuple[Candidate | None, Outcome]]:
     ev = Evaluator(snap, intercept)
     line = snap.offside_line if snap.offside_line is not None else HALF_L
     check = offside_applies(snap.play_mode)
@@ -248,33 +245,34 @@ def _evaluate_all(snap: Snapshot, intercept: InterceptFn | None,
     out: list[tuple[Candidate | None, Outcome]] = []
     goal_kick = snap.play_mode.startswith("goal_kick")
     for c in generate(snap):
-        o = _eval_shot(ev, snap, c) if c.kind == "shoot" else _eval_kick(ev, snap, c, onside)
+        o = _eval_shot(ev, snap, c, val) if c.kind == "shoot" else _eval_kick(ev, snap, c, onside, val)
         if goal_kick and o.cycle < NEVER and in_our_area(*o.at, 0.0):
             continue  # the ball must leave our penalty area before anyone touches it
         out.append((c, o))
     if look and LOOKAHEAD > 0:
-        _look_ahead(snap, out)
+        _look_ahead(snap, out, val)
     if allow_hold and set_piece_rules(snap.play_mode)[0]:
-        out.append((None, _eval_hold(ev, snap)))
+        out.append((None, _eval_hold(ev, snap, val)))
     return out
 
 
-def rank_actions(snap: Snapshot, intercept: InterceptFn | None = None) -> list[Action]:
+def rank_actions(snap: Snapshot, intercept: InterceptFn | None = None, val: Valuation = HAND) -> list[Action]:
     """Every evaluated action, best first (for inspection and tests)."""
-    pairs = sorted(_evaluate_all(snap, intercept), key=lambda co: -co[1].score)
+    pairs = sorted(_evaluate_all(snap, intercept, val=val), key=lambda co: -co[1].score)
     return [_action(snap, c, o) for c, o in pairs]
 
 
-def decide_with_ball(snap: Snapshot, intercept: InterceptFn | None = None, allow_hold: bool = True) -> Action:
+def decide_with_ball(snap: Snapshot, intercept: InterceptFn | None = None, allow_hold: bool = True,
+                     val: Valuation = HAND) -> Action:
     """The best with-ball action for the snapshot (we are assumed to be able to kick the ball).
 
     `intercept` replaces the built-in reach model (e.g. team.tactics.reach.skill_intercept(snap)). In our
     restarts (free kick, kick-in, corner, goal kick, kick-off) there is no dribble and no hold; when no
     kick is possible at all there, a hold action is returned with score -1. `allow_hold` False leaves the
-    hold out (a player who has held for a while must play the ball on).
+    hold out (a player who has held for a while must play the ball on). `val` weighs the outcomes.
     """
     best = None
-    for c, o in _evaluate_all(snap, intercept, allow_hold):
+    for c, o in _evaluate_all(snap, intercept, allow_hold, val=val):
         if best is None or o.score > best[1].score:
             best = (c, o)
     if best is None:
