@@ -5,7 +5,8 @@ Each argument is a match directory (one .rcg and one .rcl, as bench_play.py --lo
 with its .rcl beside it. The tables pool all matches, one for our team and one for its opponents; the last
 line gives the chains a match (a half in bench_play.py) that got past x = 17.5 and x = 30: a cheaper proxy
 for attacking play than goals (team/replay/possession.py). A third table gives, by where the ball was, the
-opponents' offside line and our most advanced player (team/replay/depth.py): the room our forwards leave.
+opponents' offside line and our most advanced player (team/replay/depth.py): the room our forwards leave;
+a line per side then counts the support round the ball when that side holds it past x = 20.
 The last two give each side's restarts by kind: how long the taker waited and how often the other side
 touched the ball first after the kick, or within 30 cycles of it (team/replay/restarts.py).
 """
@@ -51,6 +52,8 @@ class Report:
     depth: list[dp.DepthRow] = field(default_factory=list)
     our_restarts: list[rs.Restart] = field(default_factory=list)
     their_restarts: list[rs.Restart] = field(default_factory=list)
+    our_support: list[dp.SupportRow] = field(default_factory=list)
+    their_support: list[dp.SupportRow] = field(default_factory=list)
 
     def add(self, other: Report) -> None:
         """Pool another match into this one."""
@@ -76,7 +79,9 @@ def read_match(rcg: Path, rcl: Path, team: str) -> Report:
     return Report(ps.chains(touches, frames, team, me),
                   ps.chains(touches, frames, other, them) if them else [],
                   dp.depth_by_band(frames.values(), me), rs.restarts(frames, touches, team, me),
-                  rs.restarts(frames, touches, other, them) if them else [])
+                  rs.restarts(frames, touches, other, them) if them else [],
+                  [dp.support_in_attack(frames.values(), me)],
+                  [dp.support_in_attack(frames.values(), them)] if them else [])
 
 
 def restart_table(title: str, restarts: list[rs.Restart]) -> str:
@@ -103,6 +108,17 @@ def depth_table(title: str, rows: list[dp.DepthRow]) -> str:
         lines.append(f"  {lo:6.1f}..{sel[0].hi:5.1f} {n:6d} {line:10.1f} {top:8.1f} {line - top:5.1f} "
                      f"{ahead:18.1f}")
     return "\n".join(lines)
+
+
+def support_line(title: str, rows: list[dp.SupportRow]) -> str:
+    """One side's support round its own ball past x = 20, pooled over matches (weighted by shows)."""
+    n = sum(r.n for r in rows)
+    if n == 0:
+        return f"{title}: never held the ball past x = {dp.SUPPORT_FROM_X:g}"
+    near, ahead, beyond = (sum(getattr(r, a) * r.n for r in rows) / n for a in ("near", "ahead", "beyond"))
+    return (f"{title}: with its ball past x = {dp.SUPPORT_FROM_X:g} ({n} shows) {near:.2f} field players "
+            f"within {dp.SUPPORT_RADIUS:g} m of it, {ahead:.2f} ahead of it, {beyond:.2f} past x = "
+            f"{dp.SUPPORT_FROM_X:g}")
 
 
 def table(title: str, cs: list[ps.Chain], halves: int) -> str:
@@ -139,6 +155,8 @@ def main(argv: list[str] | None = None) -> int:
     print(table(args.team, pooled.ours, n))
     print(table("opponents", pooled.theirs, n))
     print(depth_table(args.team, pooled.depth))
+    print(support_line(args.team, pooled.our_support))
+    print(support_line("opponents", pooled.their_support))
     print(restart_table(args.team, pooled.our_restarts))
     print(restart_table("opponents", pooled.their_restarts))
     return 0

@@ -58,3 +58,27 @@ def test_the_line_is_never_behind_the_ball_or_halfway_and_the_ends_fall_in_the_e
     rows = {r.lo: r for r in depth_by_band([ahead, own, out], "l")}
     assert rows[7.5].their_line == 20.0 and rows[-37.5].their_line == 0.0
     assert rows[37.5].n == 1 and rows[37.5].their_line == 53.0
+
+
+def test_support_in_attack_by_hand() -> None:
+    from team.replay.depth import support_in_attack
+
+    # left holds the ball at (30, 0): its 9 at the ball, 10 at (40, 5) (near, ahead), 11 at (25, -20)
+    # (neither near nor ahead, beyond x = 20), 7 at (10, 0) (near? 20 m: no), goalie at -50 ignored
+    ours = [(-50.0, 0.0), (10.0, 0.0), (30.3, 0.0), (40.0, 5.0), (25.0, -20.0)]
+    unums = (1, 7, 9, 10, 11)
+    theirs = [(50.0, 0.0)]
+
+    def show(t: int, ball: tuple[float, float], side: str = "l", mode: str = "play_on") -> Frame:
+        flip = 1.0 if side == "l" else -1.0
+        players = {(side, u): (flip * x, flip * y) for u, (x, y) in zip(unums, ours, strict=True)}
+        players.update({("r" if side == "l" else "l", 1): (flip * theirs[0][0], 0.0)})
+        return Frame(t, mode, (flip * ball[0], flip * ball[1]), players)
+
+    row = support_in_attack([show(1, (30.0, 0.0)), show(2, (30.0, 0.0), mode="free_kick_l")], "l")
+    assert (row.n, row.near, row.ahead, row.beyond) == (1, 2.0, 1.0, 3.0)
+    # the same seen from the right side, and a show with the ball short of x = 20 that does not count
+    assert support_in_attack([show(1, (30.0, 0.0), side="r")], "r") == row
+    assert support_in_attack([show(1, (15.0, 0.0))], "l").n == 0
+    # the other side holding the ball: nothing of ours counts
+    assert support_in_attack([show(1, (30.0, 0.0))], "r").n == 0

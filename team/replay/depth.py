@@ -12,12 +12,15 @@ from collections.abc import Iterable
 from dataclasses import dataclass
 
 from team.replay.outcomes import Frame
+from team.replay.possession import ball_holders
 from team.tactics.offside import offside_line_for_us
 
 BAND = 15.0
 HALF_L = 52.5
 N_BANDS = 7  # 105 m / BAND
 AHEAD = 5.0  # m ahead of the ball that counts as a forward option
+SUPPORT_FROM_X = 20.0  # the side's ball beyond this x: how many of its field players are round it
+SUPPORT_RADIUS = 15.0
 
 
 @dataclass(frozen=True)
@@ -55,3 +58,39 @@ def depth_by_band(frames: Iterable[Frame], side: str) -> list[DepthRow]:
         acc[3] += sum(x >= bx + AHEAD for x in ours)
     return [DepthRow(k * BAND - HALF_L, (k + 1) * BAND - HALF_L, int(a[0]), a[1] / a[0], a[2] / a[0],
                      a[3] / a[0]) for k, a in sorted(sums.items())]
+
+
+@dataclass(frozen=True)
+class SupportRow:
+    """With the side's own ball beyond SUPPORT_FROM_X (its frame): shows counted and the mean number of its
+    field players (the holder included) within SUPPORT_RADIUS of the ball, more than a metre ahead of it,
+    beyond the line."""
+
+    n: int
+    near: float
+    ahead: float
+    beyond: float
+
+
+def support_in_attack(frames: Iterable[Frame], side: str, from_x: float = SUPPORT_FROM_X,
+                      radius: float = SUPPORT_RADIUS) -> SupportRow:
+    """How well the side's attacks are supported (play_on shows while it holds the ball, team.replay.
+    possession.ball_holders). Session 24: ours 1.8 near and 0.5 ahead past x = 20, helios 2.2 and 1.05."""
+    if side not in ("l", "r"):
+        raise ValueError(f"side must be 'l' or 'r', got {side!r}")
+    sign = 1.0 if side == "l" else -1.0
+    n, near, ahead, beyond = 0, 0, 0, 0
+    for f, holder in ball_holders(frames):
+        bx, by = sign * f.ball[0], sign * f.ball[1]
+        if f.playmode != "play_on" or holder != side or bx <= from_x:
+            continue
+        n += 1
+        for (s, unum), (px, py) in f.players.items():
+            if s != side or unum == 1:
+                continue
+            x, y = sign * px, sign * py
+            near += (x - bx) ** 2 + (y - by) ** 2 < radius * radius
+            ahead += x > bx + 1.0
+            beyond += x > from_x
+    d = max(n, 1)
+    return SupportRow(n, near / d, ahead / d, beyond / d)

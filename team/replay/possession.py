@@ -9,7 +9,8 @@ helios: 7 % of ours that began at x = 0..17.5 got past x = 17.5). Coordinates ar
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
+import math
+from collections.abc import Iterable, Iterator, Mapping, Sequence
 from dataclasses import dataclass
 
 from team.replay.outcomes import Frame, Touch
@@ -17,6 +18,7 @@ from team.replay.outcomes import Frame, Touch
 ZONES = ((-52.5, -17.5, "own third"), (-17.5, 0.0, "own half"), (0.0, 17.5, "their half"),
          (17.5, 52.5, "their third"))
 REACH_X = (17.5, 30.0)  # the lines a chain is checked to pass: their third, 22 m from their goal line
+HOLD_RADIUS = 1.5  # m: a player this near the ball gives his side the ball (frames-only possession)
 
 
 @dataclass(frozen=True)
@@ -66,6 +68,21 @@ def chains(touches: Sequence[Touch], frames: Mapping[int, Frame], team: str, sid
                          sign * frames[t0].ball[0], max(xs),
                          None if end is None else sign * frames[end.time].ball[0]))
     return out
+
+
+def ball_holders(frames: Iterable[Frame], radius: float = HOLD_RADIUS) -> Iterator[tuple[Frame, str | None]]:
+    """Each frame in time order with the side ('l'/'r') that had the ball last: the side of the nearest
+    player within `radius` of it, kept while nobody is that near (None until someone has been). From the
+    rcg alone, for when no rcl is at hand."""
+    side = None
+    for f in sorted(frames, key=lambda f: f.time):
+        bx, by = f.ball
+        best = radius
+        for (s, _), (px, py) in f.players.items():
+            d = math.hypot(px - bx, py - by)
+            if d < best:
+                best, side = d, s
+        yield f, side
 
 
 @dataclass(frozen=True)

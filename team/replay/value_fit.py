@@ -9,7 +9,6 @@ which team.tactics.valuation turns into the with-ball decision's gain and loss (
 
 from __future__ import annotations
 
-import math
 from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
@@ -18,10 +17,11 @@ from typing import Any
 import numpy as np
 
 from team.replay.outcomes import Frame
+from team.replay.possession import HOLD_RADIUS, ball_holders
 
 HALF_L, HALF_W = 52.5, 34.0
 HORIZON = 300  # cycles after a show whose goals count for it (helios scored ~1 a half: a few chains on)
-RADIUS = 1.5  # m: a player this near the ball gives his side possession
+RADIUS = HOLD_RADIUS  # m: a player this near the ball gives his side possession
 BIN_M = 2.5
 SIGMA_M = 5.0  # smoothing: a possession 5 m away counts e^-1/2 as much
 COARSE_SIGMA_M = 15.0  # the broader fit that thin places fall back on
@@ -70,17 +70,11 @@ def possession_samples(frames: Mapping[int, Frame], team_side: str, horizon: int
     g_t = np.array([t for t, _ in goals], dtype=float)
     g_l = np.array([1.0 if s == "l" else -1.0 for _, s in goals])
     ours, xs, ys, diff = [], [], [], []
-    side = None
-    for t in sorted(frames):
-        f = frames[t]
-        bx, by = f.ball
-        best = radius
-        for (s, _), (px, py) in f.players.items():
-            d = math.hypot(px - bx, py - by)
-            if d < best:
-                best, side = d, s
+    for f, side in ball_holders(frames.values(), radius):
         if f.playmode != "play_on" or side is None:
             continue
+        t = f.time
+        bx, by = f.ball
         sign = 1.0 if side == "l" else -1.0
         w = (g_t > t) & (g_t <= t + horizon)
         ours.append(side == team_side)
