@@ -8,6 +8,10 @@ version: 19             # player protocol version: 18 or 19
 synch: false            # true when the server runs with server::synch_mode=1
 server_timeout: 5.0     # seconds without any server message before a player exits
 formation_dir: formations
+# The with-ball decision's values: empty = the hand-made field value and danger (team/tactics/field_value.py);
+# a table such as possession-value.yaml (fitted by scripts/fit_possession_value.py from helios halves) makes
+# the players weigh their kicks with it. Tried in session 24 and not kept (docs/play.md): it made them clear.
+possession_value:
 formations:             # one formation file per game situation; empty = the more general situation
   before_kick_off: before-kick-off.yaml   # kick-off positions (used for `move`)
   normal: normal.yaml                     # kick-offs and the fallback of everything

@@ -143,16 +143,14 @@ def test_config_possession_value(tmp_path: Path) -> None:
 
 
 def test_shipped_table_loads_and_values_the_pitch_sensibly() -> None:
-    repo = Path(__file__).resolve().parent.parent
-    cfg = load_config(repo / "conf" / "team.yaml")
-    if cfg.possession_value is None:
-        pytest.skip("conf/team.yaml names no possession_value table")
-    v = load_valuation(cfg.possession_value)
+    path = Path(__file__).resolve().parent.parent / "conf" / "possession-value.yaml"
+    v = load_valuation(path)
     assert isinstance(v, TableValuation)
     # fitted on real games: our ball is worth more in front of their goal than in front of ours, and theirs
     # hurts more in front of our goal than in front of theirs
     assert v.gain(45.0, 0.0) > v.gain(0.0, 0.0) > v.gain(-45.0, 0.0)
     assert v.loss(-45.0, 0.0) < v.loss(0.0, 0.0) < v.loss(45.0, 0.0)
+    assert load_config(path.parent / "team.yaml").possession_value is None  # not used by default
 
 
 # ------------------------------------------------------------------------------------------- fitting
