@@ -368,6 +368,7 @@ def test_live_belief_matches_fullstate(rcssserver, tmp_path):
     ]  # fmt: skip
     targets = [(-20.0, 10.0), (0.0, -10.0), (-30.0, -20.0)]
     errs, berrs, nerrs, ball_errs = [], [], [], []
+    err_at: dict[int, float] = {}  # our own position error by cycle
     reached = 0
     with (
         LocalServer(rcssserver, args, port, str(tmp_path)),
@@ -417,14 +418,18 @@ def test_live_belief_matches_fullstate(rcssserver, tmp_path):
                 (me,) = [p for p in fs.players if p.unum == wm.unum]
                 x, y = from_absolute(me.x, me.y, wm.side)
                 errs.append(math.hypot(wm.x - x, wm.y - y))
+                err_at[wm.cycle] = errs[-1]
                 if seen_cycle == wm.cycle:  # between sees the body carries the +-10% turn noise
                     berrs.append(abs(norm(wm.body - angle_from_absolute(me.body, wm.side))))
                 nerrs.append(abs(wm.neck - me.neck))
                 if wm.ball_seen_ago <= 1:
                     bx, by = from_absolute(fs.ball[0], fs.ball[1], wm.side)
                     d = math.hypot(bx - x, by - y)
-                    # the ball is seen from where we believe we are: our own error carries over to it
-                    ball_errs.append(math.hypot(wm.ball_x - bx, wm.ball_y - by) / (0.06 * d + 0.2 + errs[-1]))
+                    # the ball is seen from where we believed we were when we saw it: that error carries over
+                    # (the most since the see; session 24's 60 probe runs had no sample past 0.86 either way)
+                    since = range(wm.cycle - wm.ball_seen_ago, wm.cycle + 1)
+                    own = max(err_at.get(c, errs[-1]) for c in since)
+                    ball_errs.append(math.hypot(wm.ball_x - bx, wm.ball_y - by) / (0.06 * d + 0.2 + own))
             if cmd:
                 conn.send(cmd)
             wm.note_commands(cmd)
