@@ -78,7 +78,7 @@ class Outcome(NamedTuple):
     who_recv: int
     who_opp: int
     t_opp: float
-    gain: float = 0.0  # the success branch's value (field value at the take point, factors applied)
+    gain: float = 0.0  # the success branch's value (the valuation's gain at the take point, factors applied)
 
 
 def _horizon_to_exit(ev: Evaluator, c: Candidate, bx: float, by: float, cap: int) -> int:
