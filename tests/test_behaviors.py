@@ -398,7 +398,7 @@ def test_after_our_kick_an_unseen_ball_is_where_the_kick_sent_it() -> None:
     """The world model learns of our kick only from the next sighting; until then the agent must not kick
     the (believed, stale) ball at its feet again."""
     a = agent(11)
-    v = view(x=38.0, y=0.0, body=0.0, ball=(38.6, 0.0))
+    v = view(x=44.0, y=0.0, body=0.0, ball=(44.6, 0.0))
     first = a.decide_view(v)
     assert cmd_of(first)[0] == "kick"
     stale = v._replace(ball_seen_ago=1)  # same belief, not seen this cycle
@@ -1394,3 +1394,32 @@ def test_the_called_receiver_goes_for_the_pass_though_a_teammate_is_nearer() -> 
     assert act(-1) != "chase"
     assert act(99) == "chase"
     assert act(100 - CALL_CYCLES - 1) != "chase"
+
+
+def test_the_agent_weighs_its_kicks_with_its_valuation() -> None:
+    from team.tactics.valuation import HAND
+
+    class NoGoals:
+        """The hand-made values, but a goal worth less than any possession: shots must lose."""
+
+        goal = -10.0
+
+        def __init__(self) -> None:
+            self.calls = 0
+
+        def gain(self, x: float, y: float) -> float:
+            self.calls += 1
+            return HAND.gain(x, y)
+
+        def loss(self, x: float, y: float) -> float:
+            return HAND.loss(x, y)
+
+    forms = {"before_kick_off": Linear(0.0), "normal": Linear()}
+    v = view(x=44.0, y=0.0, body=0.0, ball=(44.6, 0.0))
+    hand = Agent(forms, unum=11, positioning_only=False)
+    hand.decide_view(v)
+    assert hand.last_action == "shoot"  # an open goal 8 m away
+    val = NoGoals()
+    other = Agent(forms, unum=11, positioning_only=False, valuation=val)
+    cmds = other.decide_view(v)
+    assert val.calls > 0 and other.last_action not in ("shoot", None), (other.last_action, cmds)
