@@ -76,12 +76,12 @@ def read_match(rcg: Path, rcl: Path, team: str) -> Report:
     sides = {n: s for n, s in ((left, "l"), (right, "r")) if n is not None}
     touches = oc.find_touches(oc.read_contacts(rcl), frames, sides)
     me, them = sides[team], sides.get(other) if other is not None else None
+    support = dp.support_by_side(frames.values())
     return Report(ps.chains(touches, frames, team, me),
                   ps.chains(touches, frames, other, them) if them else [],
                   dp.depth_by_band(frames.values(), me), rs.restarts(frames, touches, team, me),
                   rs.restarts(frames, touches, other, them) if them else [],
-                  [dp.support_in_attack(frames.values(), me)],
-                  [dp.support_in_attack(frames.values(), them)] if them else [])
+                  [support[me]], [support[them]] if them else [])
 
 
 def restart_table(title: str, restarts: list[rs.Restart]) -> str:

@@ -10,11 +10,11 @@ from hypothesis import strategies as st
 from test_tactics_evaluate import brute_first
 
 from team.tactics import Action, PlayerInfo, Snapshot, decide_with_ball, rank_actions
-from team.tactics.decide import GOAL_GAIN
 from team.tactics.evaluate import Reacher
 from team.tactics.offside import offside_applies
 from team.tactics.reach import skill_intercept
 from team.tactics.shoot import best_shot, on_target_probability
+from team.tactics.valuation import GOAL_GAIN
 
 GOALIE = True
 MODELS = ["builtin", "skill"]

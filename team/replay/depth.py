@@ -75,22 +75,32 @@ class SupportRow:
 def support_in_attack(frames: Iterable[Frame], side: str, from_x: float = SUPPORT_FROM_X,
                       radius: float = SUPPORT_RADIUS) -> SupportRow:
     """How well the side's attacks are supported (play_on shows while it holds the ball, team.replay.
-    possession.ball_holders). Session 24: ours 1.8 near and 0.5 ahead past x = 20, helios 2.2 and 1.05."""
+    possession.ball_holders). Session 24 against helios: ours 1.5-2.0 near, 0.1-0.6 ahead, 1.5-2.4 past
+    x = 20 (runs of main); helios 2.1, 0.7 and 4.3."""
     if side not in ("l", "r"):
         raise ValueError(f"side must be 'l' or 'r', got {side!r}")
-    sign = 1.0 if side == "l" else -1.0
-    n, near, ahead, beyond = 0, 0, 0, 0
+    return support_by_side(frames, from_x, radius)[side]
+
+
+def support_by_side(frames: Iterable[Frame], from_x: float = SUPPORT_FROM_X,
+                    radius: float = SUPPORT_RADIUS) -> dict[str, SupportRow]:
+    """support_in_attack for both sides ('l', 'r') in one pass over the frames."""
+    acc = {"l": [0, 0, 0, 0], "r": [0, 0, 0, 0]}  # shows, near, ahead, beyond
     for f, holder in ball_holders(frames):
-        bx, by = sign * f.ball[0], sign * f.ball[1]
-        if f.playmode != "play_on" or holder != side or bx <= from_x:
+        if f.playmode != "play_on" or holder is None:
             continue
-        n += 1
+        sign = 1.0 if holder == "l" else -1.0
+        bx, by = sign * f.ball[0], sign * f.ball[1]
+        if bx <= from_x:
+            continue
+        a = acc[holder]
+        a[0] += 1
         for (s, unum), (px, py) in f.players.items():
-            if s != side or unum == 1:
+            if s != holder or unum == 1:
                 continue
             x, y = sign * px, sign * py
-            near += (x - bx) ** 2 + (y - by) ** 2 < radius * radius
-            ahead += x > bx + 1.0
-            beyond += x > from_x
-    d = max(n, 1)
-    return SupportRow(n, near / d, ahead / d, beyond / d)
+            a[1] += (x - bx) ** 2 + (y - by) ** 2 < radius * radius
+            a[2] += x > bx + 1.0
+            a[3] += x > from_x
+    return {k: SupportRow(n, near / max(n, 1), ahead / max(n, 1), beyond / max(n, 1))
+            for k, (n, near, ahead, beyond) in acc.items()}

@@ -2,8 +2,8 @@
 
 For every play_on show the side in possession (the last side with a player within ``radius`` of the ball)
 and the ball's place in that side's frame (it attacks +x) are paired with the goal difference for that side
-over the next ``horizon`` cycles. Averaged on a grid (binned, Gaussian-smoothed, shrunk towards the table's
-mean where data are thin, mirrored in y) this gives two tables, the value of our possession and of theirs,
+over the next ``horizon`` cycles. Averaged on a grid (binned, Gaussian-smoothed, shrunk towards a broader
+fit where data are thin, mirrored in y) this gives two tables, the value of our possession and of theirs,
 which team.tactics.valuation turns into the with-ball decision's gain and loss (one unit: a goal).
 """
 
@@ -16,17 +16,17 @@ from typing import Any
 
 import numpy as np
 
+from team.landmarks import PITCH_HALF_LENGTH as HALF_L
+from team.landmarks import PITCH_HALF_WIDTH as HALF_W
 from team.replay.outcomes import Frame
 from team.replay.possession import HOLD_RADIUS, ball_holders
+from team.tactics.valuation import FORMAT
 
-HALF_L, HALF_W = 52.5, 34.0
 HORIZON = 300  # cycles after a show whose goals count for it (helios scored ~1 a half: a few chains on)
-RADIUS = HOLD_RADIUS  # m: a player this near the ball gives his side possession
 BIN_M = 2.5
 SIGMA_M = 5.0  # smoothing: a possession 5 m away counts e^-1/2 as much
 COARSE_SIGMA_M = 15.0  # the broader fit that thin places fall back on
 PRIOR_SHOWS = 500.0  # pseudo-shows of the fallback added at every node (a chain is 50-100 shows)
-FORMAT = "delaunay-fc-possession-value"
 
 
 @dataclass(frozen=True)
@@ -64,7 +64,7 @@ def goal_times(frames: Mapping[int, Frame]) -> list[tuple[int, str]]:
 
 
 def possession_samples(frames: Mapping[int, Frame], team_side: str, horizon: int = HORIZON,
-                       radius: float = RADIUS) -> ValueSamples:
+                       radius: float = HOLD_RADIUS) -> ValueSamples:
     """The samples of one game (`team_side` 'l'/'r': the side whose possession counts as ``ours``)."""
     goals = goal_times(frames)
     g_t = np.array([t for t, _ in goals], dtype=float)
@@ -80,7 +80,7 @@ def possession_samples(frames: Mapping[int, Frame], team_side: str, horizon: int
         ours.append(side == team_side)
         xs.append(sign * bx)
         ys.append(sign * by)
-        diff.append(sign * float(g_l[w].sum()) if len(goals) else 0.0)
+        diff.append(sign * float(g_l[w].sum()))
     return ValueSamples(np.array(ours, dtype=bool), np.array(xs), np.array(ys), np.array(diff))
 
 

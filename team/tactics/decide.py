@@ -30,9 +30,8 @@ from team.tactics.offside import offside_applies
 from team.tactics.shoot import shot_success
 from team.tactics.snapshot import Action, PlayerInfo, Snapshot
 from team.tactics.tackle import in_our_area
-from team.tactics.valuation import GOAL_GAIN, HAND, LOSS_WEIGHT, Valuation
+from team.tactics.valuation import HAND, Valuation
 
-__all__ = ["GOAL_GAIN", "LOSS_WEIGHT", "decide_with_ball", "rank_actions"]
 DRIBBLE_FACTOR = 0.95  # a dribble gains less than the same point reached by a pass (slower, riskier later)
 HOLD_FACTOR = 0.9
 # A pass or through pass that takes the ball back (more than BACK_MIN m) outside our third gains less: the

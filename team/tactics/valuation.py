@@ -4,8 +4,9 @@ there, and a goal, all on one scale.
 Two valuations: the hand-made one (team.tactics.field_value and the danger of a lost ball, LOSS_WEIGHT,
 GOAL_GAIN) and one read from a possession-value table fitted on game logs (team.replay.value_fit: goals for
 minus against over the next few hundred cycles). The table's goals are mapped affinely onto the hand-made
-scale (our possession from 0 at its worst to 1 at its best), so the decision's multiplicative factors
-(hold, dribble, back passes) keep their meaning; an affine map changes no choice between two kicks.
+scale (a goal worth GOAL_GAIN, our ball on the centre spot its field value), so the decision's
+multiplicative factors (hold, dribble, back passes) keep their size in midfield; an affine map changes no
+choice between two kicks.
 """
 
 from __future__ import annotations
@@ -58,12 +59,11 @@ class HandValuation:
 class Grid:
     """Bilinear interpolation on a rectangular grid (clamped at the outer nodes)."""
 
-    __slots__ = ("n", "vals", "xs", "ys")
+    __slots__ = ("vals", "xs", "ys")
 
     def __init__(self, xs: Sequence[float], ys: Sequence[float], vals: Sequence[Sequence[float]]) -> None:
         self.xs, self.ys = list(xs), list(ys)
         self.vals = [list(r) for r in vals]
-        self.n = (len(self.xs), len(self.ys))
 
     def __call__(self, x: float, y: float) -> float:
         i, fx = _cell(self.xs, x)
@@ -72,11 +72,6 @@ class Grid:
         a = r0[j] + (r0[j + 1] - r0[j]) * fy
         b = r1[j] + (r1[j + 1] - r1[j]) * fy
         return a + (b - a) * fx
-
-    def extent(self) -> tuple[float, float]:
-        """(lowest, highest) node value."""
-        flat = [v for r in self.vals for v in r]
-        return min(flat), max(flat)
 
 
 def _cell(nodes: list[float], v: float) -> tuple[int, float]:
