@@ -15,6 +15,7 @@ from hypothesis import strategies as st
 
 from team.params import PlayerType
 from team.skills.intercept import (
+    MAX_CYCLE,
     NEVER,
     ball_at,
     chase_command,
@@ -127,41 +128,57 @@ def _dash_run(states: list, k: int, power: float, d: int, ph: Phys) -> list:
 
 
 def brute_intercept(ball: tuple, player: tuple, ph: Phys, radius: float, horizon: int) -> int:
-    """Earliest cycle <= horizon over the strategies "t turns toward a direction, then dash straight" (forward
-    or backwards, integer dash angles, full or scaled power aimed at the ball's position at each cycle N)."""
+    """Earliest cycle <= horizon over the strategies "t turns, then dashes of one power and angle".
+
+    Without a turn: every integer dash angle. After 1-3 turns towards the ball's position at some cycle N (or
+    the back to it): every angle when the turns fell short of facing it, else the angles at it and along the
+    body. Each angle's power is the constant one that ends nearest the ball at cycle m (the dash displacement
+    is linear in the power below the speed cap), confirmed by stepping it.
+    """
     balls = [ball]
     coast = [player]
     for _ in range(horizon):
         balls.append(ball_step(balls[-1], ph))
         coast.append(player_step(coast[-1], None, ph))
     best = next((m for m in range(horizon + 1) if reached(coast[m], balls[m], radius)), NEVER)
+
+    def run(states: list, d: int) -> None:
+        nonlocal best
+        turns = len(states) - 1
+        full = _dash_run(states, horizon - turns, 100.0, d, ph)
+        for m in range(turns + 1, min(best, horizon + 1)):
+            ex, ey = full[m][0] - coast[m][0], full[m][1] - coast[m][1]
+            wx, wy = balls[m][0] - coast[m][0], balls[m][1] - coast[m][1]
+            p = max(0.0, min(1.0, (ex * wx + ey * wy) / max(ex * ex + ey * ey, 1e-12)))
+            if math.hypot(wx - p * ex, wy - p * ey) <= radius + 1e-9 and reached(
+                    _dash_run(states, m - turns, 100.0 * p, d, ph)[m], balls[m], radius):
+                best = m
+                return
+
+    every = range(-180, 181)
+    for d in every:
+        run([player], d)
+    seen = set()
     for target in range(1, horizon + 1):
         tx, ty = balls[target][0], balls[target][1]
         ix, iy = coast[target][0], coast[target][1]
         phi = math.degrees(math.atan2(ty - iy, tx - ix))
-        need = math.hypot(tx - ix, ty - iy)
         for back in (False, True):
             face = phi + 180.0 if back else phi
-            for turns in range(1 if back else 0, min(3, target) + 1):
-                s = player
-                states = [s]
-                for _ in range(turns):
-                    sp = math.hypot(s[2], s[3])
-                    s = player_step(s, ("turn", _norm(face - s[4]) * (1.0 + ph.inertia * sp)), ph)
-                    states.append(s)
+            s = player
+            states = [s]
+            for _ in range(min(3, target)):
+                sp = math.hypot(s[2], s[3])
+                s = player_step(s, ("turn", _norm(face - s[4]) * (1.0 + ph.inertia * sp)), ph)
+                states.append(s)
+                key = tuple(round(st[4], 6) for st in states)
+                short = abs(_norm(face - s[4])) > 1e-6  # the turn could not face it: any angle may be best
+                if (key, short) in seen:
+                    continue
+                seen.add((key, short))
                 rel = _norm(phi - s[4])
-                for d in {math.floor(rel), math.ceil(rel)}:
-                    full = _dash_run(states, target - turns, 100.0, d, ph)
-                    runs = [full]
-                    e = (math.cos(math.radians(s[4] + d)), math.sin(math.radians(s[4] + d)))
-                    along = (full[-1][0] - ix) * e[0] + (full[-1][1] - iy) * e[1]
-                    if along > need:  # scale the power to stop on the target point (linear model)
-                        runs.append(_dash_run(states, target - turns, 100.0 * need / along, d, ph))
-                    for traj in runs:
-                        for m in range(1, min(best, target + 1)):
-                            if reached(traj[m], balls[m], radius):
-                                best = m
-                                break
+                for d in every if short else {math.floor(rel), math.ceil(rel), 0, 180}:
+                    run(list(states), d)
     return best
 
 
@@ -206,7 +223,9 @@ def model_cycle(ph: Phys, ball: tuple, player: tuple, margin: float = 0.0) -> in
 def test_cycle_is_achievable_and_near_the_brute_force_optimum(case):
     ph, ball, player = case
     n = model_cycle(ph, ball, player)
-    assert n < NEVER
+    if n >= NEVER:  # a fast ball running away from a slow type: no strategy may reach it either
+        assert brute_intercept(ball, player, ph, ph.kickable, horizon=MAX_CYCLE) >= NEVER
+        return
     assume(n <= 40)  # keeps the brute force affordable
     opt = brute_intercept(ball, player, ph, ph.kickable, horizon=n + 3)
     assert opt <= n, f"model claims {n}, no strategy reaches the ball before {opt}"
@@ -260,6 +279,11 @@ def test_known_cases():
     assert abs(pt[0] - (5.0 - (1 - 0.94**n) / 0.06)) < 1e-9
     assert 5.0 - (1 - 0.94**5) / 0.06 <= 1.085
     assert n <= 5
+    # A ball crossing ahead, 3.4 deg off the body axis at cycle 5: five full dashes along the body (-31 deg)
+    # cover 4.34 m to (5.72, 2.77), 1.01 m from the ball at (6.39, 2.0). Aimed at the ball (rate 0.977) they
+    # end 1.07 m from it, inside 1.085 only without the model's 1.5% rounding margin, and at cycle 6 the ball
+    # has left the gap: the model once missed this path and said 16.
+    assert intercept_cycle((-1.375, 2.0), (1.75, 0.0), (2.0, 5.0), (0.0, 0.0), -31.0) == 5
 
 
 def test_unreachable_reports_never():
@@ -493,6 +517,18 @@ def test_live_chase_arrives_when_predicted(rcssserver, tmp_path):
                 s, b = field.state()
             assert got is not None and got <= n + 1, f"predicted {n}, got {got}"
             diffs.append(got - n)
+        # The crossing ball of test_known_cases (placed 2 settling steps earlier): met by dashing along the body,
+        # not at the ball.
+        v = 1.75 / 0.94**2
+        s, b = field.place((2.0, 5.0, -31.0, 0.0, 0.0), (-1.375 - v * 1.94, 2.0, v, 0.0))
+        assert abs(b[0] + 1.375) < 0.01 and abs(b[2] - 1.75) < 0.01, b
+        first = chase_command(b[:2], b[2:], s[:2], s[2:4], s[4])
+        for m in range(7):
+            if math.hypot(b[0] - s[0], b[1] - s[1]) <= PHYS_DEFAULT.kickable:
+                break
+            field.step(chase_command(b[:2], b[2:], s[:2], s[2:4], s[4]) or "")
+            s, b = field.state()
+        assert first == "(dash 100 0)" and m <= 5, (first, m)
     print("live chase: arrival - prediction", diffs)
     assert len(diffs) >= 4 and sum(diffs) <= 1, diffs
 

@@ -178,16 +178,26 @@ def _turn_capacity(speed: float, mm: MoveModel) -> list[float]:
     return cum
 
 
-def _option(ang: float, n: int, need: float, radius: float, cum: list[float],
-            mm: MoveModel) -> tuple[int, bool, float] | None:
-    """First (turns, backwards, dash rate) that covers `need` metres by cycle n; None when none does.
+_OFF_STEPS = (0.0, 0.35, 0.7)  # dash angles tried within the window that can pass the ball, as fractions
 
-    ``ang`` = |angle| between the body and the dash direction e; ``need`` = distance to the ball - radius.
+
+def _option(ang: float, n: int, need: float, radius: float, cum: list[float],
+            mm: MoveModel) -> tuple[int, float, bool] | None:
+    """First (turns, |dash angle| after them, aimed at the ball) that covers `need` metres by cycle n; None
+    when none does.
+
+    ``ang`` = |angle| between the body and the ball's direction; ``need`` = distance to the ball - radius.
+    After the turns the dash goes at the ball (the rate of its direction, less a rounding margin) or, when
+    that falls short, at an integer angle nearer the body axis (forwards or backwards) whose better rate
+    carries the player past the ball within ``radius`` sooner (exact: that angle is sent as it is). Only
+    angles within asin(radius / distance) of the ball's direction can pass it, and none helps when the best
+    rate there falls short of `need`: two cheap tests before any trigonometry.
     """
     reach = mm.reach
     side = mm.side_rate
     back = mm.back_rate
-    bang = 180.0 - ang
+    dist = need + radius
+    window = math.asin(min(1.0, radius / dist)) * RAD
     for t in range(min(_MAX_TURNS, n) + 1):
         r = reach[n - t]
         if r < need:
@@ -195,23 +205,34 @@ def _option(ang: float, n: int, need: float, radius: float, cum: list[float],
         turned = cum[t]
         alpha = ang - turned
         if alpha <= 0.0:
-            return (t, False, 1.0)  # facing the ball: dash straight ahead
-        if alpha < 0.5 and _straight_ok(alpha, need + radius, radius, r):
-            return (t, False, 1.0)  # dash 0 rounds the small offset away: exact check of that path
-        rate = _dir_rate(alpha, side, back) * _ROUND_SAFETY
-        if rate * r >= need:
-            return (t, False, rate)
-        beta = bang - turned  # turning the back towards the ball and dashing backwards
+            return (t, 0.0, True)  # facing the ball: dash straight ahead
+        if _dir_rate(alpha, side, back) * _ROUND_SAFETY * r >= need:
+            return (t, alpha, True)
+        beta = 180.0 - ang - turned  # turning the back towards the ball and dashing backwards
         rate = back if beta <= 0.0 else _dir_rate(180.0 - beta, side, back) * _ROUND_SAFETY
         if rate * r >= need:
-            return (t, True, rate)
+            return (t, 180.0 - max(beta, 0.0), True)
+        lo = max(0.0, alpha - window)
+        if lo < 90.0 and _dir_rate(lo, side, back) * r >= need:
+            for frac in _OFF_STEPS:
+                theta = float(round(lo + (alpha - lo) * frac))
+                if _straight_ok(alpha - theta, dist, radius, _dir_rate(theta, side, back) * r):
+                    return (t, theta, False)
+        lo = max(0.0, beta - window)
+        if beta > 0.0 and lo < 90.0 and _dir_rate(180.0 - lo, side, back) * r >= need:
+            for frac in _OFF_STEPS:
+                theta = float(round(lo + (beta - lo) * frac))
+                if _straight_ok(beta - theta, dist, radius, _dir_rate(180.0 - theta, side, back) * r):
+                    return (t, 180.0 - theta, False)
     return None
 
 
-def _straight_ok(alpha: float, dist: float, radius: float, r: float) -> bool:
-    """Does a straight dash of up to r metres along the body pass within radius of a point at `dist`,
-    `alpha` degrees off the body axis?"""
-    a = alpha * DEG
+def _straight_ok(off: float, dist: float, radius: float, r: float) -> bool:
+    """Does a straight dash of up to r metres pass within radius of a point `dist` away, `off` degrees off its
+    line?"""
+    if abs(off) >= 90.0:
+        return False
+    a = abs(off) * DEG
     along = dist * math.cos(a)
     lat = dist * math.sin(a)
     if r >= along:
@@ -362,15 +383,21 @@ def chase_command(
     ps = math.sqrt(pvx * pvx + pvy * pvy)
     opt = _option(abs(rel), n, dist - radius, radius, _turn_capacity(ps, mm), mm) if dist > radius else None
     if opt is not None and opt[0] > 0:
-        diff = rel + 180.0 if opt[1] else rel
+        diff = rel + 180.0 if opt[1] > 90.0 else rel
         diff = (diff + 180.0) % 360.0 - 180.0
         moment = max(-mm.max_moment, min(mm.max_moment, diff * (1.0 + mm.inertia * ps)))
         return f"(turn {_fmt(moment)})"
     if land is None:
         land = 0.5 * (radius + mm.collide)
-    theta = float(round(rel))
+    if opt is not None and not opt[2]:  # off the ball's line: the path passes it; stop level with it
+        theta = math.copysign(opt[1], rel)
+        off = abs(rel - theta) * DEG
+        lat = dist * math.sin(off)
+        along = dist * math.cos(off) - math.sqrt(max(0.0, land * land - lat * lat))
+    else:
+        theta = float(round(rel))
+        along = dist - land
     reach = _dir_rate(abs(theta), mm.side_rate, mm.back_rate) * mm.reach[n]
-    along = dist - land
     if along <= 0.0 or reach <= 0.0:
         return f"(dash 0 {_fmt(theta)})"
     power = 100.0 if n > scale_within else 100.0 * min(1.0, along / reach)
