@@ -7,8 +7,10 @@ line gives the chains a match (a half in bench_play.py) that got past x = 17.5 a
 for attacking play than goals (team/replay/possession.py). A third table gives, by where the ball was, the
 opponents' offside line and our most advanced player (team/replay/depth.py): the room our forwards leave;
 a line per side then counts the support round the ball when that side holds it past x = 20.
-The last two give each side's restarts by kind: how long the taker waited and how often the other side
-touched the ball first after the kick, or within 30 cycles of it (team/replay/restarts.py).
+The next two give each side's restarts by kind: how long the taker waited and how often the other side
+touched the ball first after the kick, or within 30 cycles of it (team/replay/restarts.py). When the match
+directories hold our player logs at INFO, a last table counts our with-ball decisions a match by kind and
+x band: where our play with the ball happens and where it stops.
 """
 
 from __future__ import annotations
@@ -54,6 +56,7 @@ class Report:
     their_restarts: list[rs.Restart] = field(default_factory=list)
     our_support: list[dp.SupportRow] = field(default_factory=list)
     their_support: list[dp.SupportRow] = field(default_factory=list)
+    decisions: list[oc.Decision] = field(default_factory=list)  # our players' logged with-ball decisions
 
     def add(self, other: Report) -> None:
         """Pool another match into this one."""
@@ -77,11 +80,29 @@ def read_match(rcg: Path, rcl: Path, team: str) -> Report:
     touches = oc.find_touches(oc.read_contacts(rcl), frames, sides)
     me, them = sides[team], sides.get(other) if other is not None else None
     support = dp.support_by_side(frames.values())
+    decisions = [d for log in oc.player_logs(rcg.parent, team).values() for d in oc.read_decisions(log)]
     return Report(ps.chains(touches, frames, team, me),
                   ps.chains(touches, frames, other, them) if them else [],
                   dp.depth_by_band(frames.values(), me), rs.restarts(frames, touches, team, me),
                   rs.restarts(frames, touches, other, them) if them else [],
-                  [support[me]], [support[them]] if them else [])
+                  [support[me]], [support[them]] if them else [], decisions)
+
+
+def decision_table(title: str, decisions: list[oc.Decision], halves: int) -> str:
+    """Our with-ball decisions a match by kind and x band (from the player logs)."""
+    counts = oc.decisions_by_band(decisions)
+    if not counts:
+        return f"{title}: no with-ball decisions in the player logs (run the players at --log-level INFO)"
+    e = oc.BAND_EDGES
+    bands = [f"{e[i]:g}..{e[i + 1]:g}" for i in range(len(e) - 1)]
+    lines = [f"{title}: with-ball decisions a match (play_on) by x",
+             f"  {'kind':8s} " + " ".join(f"{b:>13s}" for b in bands)]
+    n = max(halves, 1)
+    for kind in sorted(counts):
+        lines.append(f"  {kind:8s} " + " ".join(f"{c / n:13.1f}" for c in counts[kind]))
+    total = [sum(col) / n for col in zip(*counts.values(), strict=True)]
+    lines.append(f"  {'all':8s} " + " ".join(f"{c:13.1f}" for c in total))
+    return "\n".join(lines)
 
 
 def restart_table(title: str, restarts: list[rs.Restart]) -> str:
@@ -159,6 +180,7 @@ def main(argv: list[str] | None = None) -> int:
     print(support_line("opponents", pooled.their_support))
     print(restart_table(args.team, pooled.our_restarts))
     print(restart_table("opponents", pooled.their_restarts))
+    print(decision_table(args.team, pooled.decisions, n))
     return 0
 
 

@@ -517,18 +517,20 @@ def test_live_chase_arrives_when_predicted(rcssserver, tmp_path):
                 s, b = field.state()
             assert got is not None and got <= n + 1, f"predicted {n}, got {got}"
             diffs.append(got - n)
-        # The crossing ball of test_known_cases (placed 2 settling steps earlier): met by dashing along the body,
-        # not at the ball.
+        # The crossing ball of test_known_cases (placed 2 settling steps earlier): met by dashing along the
+        # body, not at the ball.
         v = 1.75 / 0.94**2
         s, b = field.place((2.0, 5.0, -31.0, 0.0, 0.0), (-1.375 - v * 1.94, 2.0, v, 0.0))
         assert abs(b[0] + 1.375) < 0.01 and abs(b[2] - 1.75) < 0.01, b
         first = chase_command(b[:2], b[2:], s[:2], s[2:4], s[4])
+        arrived = None
         for m in range(7):
             if math.hypot(b[0] - s[0], b[1] - s[1]) <= PHYS_DEFAULT.kickable:
+                arrived = m
                 break
             field.step(chase_command(b[:2], b[2:], s[:2], s[2:4], s[4]) or "")
             s, b = field.state()
-        assert first == "(dash 100 0)" and m <= 5, (first, m)
+        assert first == "(dash 100 0)" and arrived is not None and arrived <= 5, (first, arrived)
     print("live chase: arrival - prediction", diffs)
     assert len(diffs) >= 4 and sum(diffs) <= 1, diffs
 

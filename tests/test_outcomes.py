@@ -232,3 +232,40 @@ def test_cli_bad_input_exits_2(tmp_path: Path, capsys: pytest.CaptureFixture[str
     assert len(err.splitlines()) == 1 and "no such directory" in err and "Traceback" not in err
     assert cli.main([str(tmp_path)]) == 2
     assert "no .rcg file" in capsys.readouterr().err
+
+
+# ---------------------------------------------------------------------------------- decisions by x band
+
+
+@given(st.lists(st.tuples(st.floats(-70, 70), st.sampled_from(["pass", "hold", "shoot"]),
+                          st.sampled_from(["play_on", "kick_in_l"])), max_size=40))
+def test_decisions_by_band_counts_each_play_on_decision_once(rows: list) -> None:
+    """Every play_on decision lands in exactly one band, the one whose edges hold its x (clamped at the ends);
+    other modes are left out. Oracle: a plain comparison per band."""
+    ds = [oc.Decision(mode, 9, x, 0.0, kind, "(kick 1 0)", "r", 0.5) for x, kind, mode in rows]
+    got = oc.decisions_by_band(ds)
+    e = oc.BAND_EDGES
+    for kind in ("pass", "hold", "shoot"):
+        xs = [d.x for d in ds if d.kind == kind and d.mode == "play_on"]
+        want = [sum(1 for x in xs if (i == 0 or x >= e[i]) and (i == len(e) - 2 or x < e[i + 1]))
+                for i in range(len(e) - 1)]
+        assert got.get(kind, [0] * (len(e) - 1)) == want
+
+
+def test_attack_report_decision_table(shared_dir: Path, tmp_path: Path,
+                                     capsys: pytest.CaptureFixture[str]) -> None:
+    """attack_report reads the player logs beside the rcg: two decisions in band 0..26.25, one at 30 (a
+    match directory made of the reference half and a hand-written log)."""
+    ar = load_script("attack_report")
+    src = shared_dir / "reference" / "matches"
+    for name in ("helios-vs-helios-synch-half.rcg.gz", "helios-vs-helios-synch-half.rcl.gz"):
+        (tmp_path / name).symlink_to(src / name)
+    lines = [HEADER + AGENT_FMT % ("play_on", 9, x, 1.0, kind, "(kick 50 0)", "why", 0.7)
+             for x, kind in ((3.0, "pass"), (20.0, "pass"), (30.0, "shoot"))]
+    lines.append(HEADER + AGENT_FMT % ("kick_in_l", 9, 3.0, 1.0, "pass", "(kick 50 0)", "why", 0.7))
+    (tmp_path / "HELIOS_A-9.log").write_text("\n".join(lines) + "\n")
+    assert ar.main([str(tmp_path), "--team", "HELIOS_A"]) == 0
+    out = capsys.readouterr().out.splitlines()
+    i = out.index("HELIOS_A: with-ball decisions a match (play_on) by x")
+    rows = {ln.split()[0]: [float(v) for v in ln.split()[1:]] for ln in out[i + 2:i + 5]}
+    assert rows == {"pass": [0.0, 0.0, 2.0, 0.0], "shoot": [0.0, 0.0, 0.0, 1.0], "all": [0.0, 0.0, 2.0, 1.0]}

@@ -162,6 +162,23 @@ def parse_decision(line: str) -> Decision | None:
     return Decision(m[1], int(m[2]), float(m[3]), float(m[4]), m[5], m[6], m[7], float(m[8]))
 
 
+BAND_EDGES = (-52.5, -26.25, 0.0, 26.25, 52.5)  # x bands of the decision table (our frame: we attack +x)
+
+
+def decisions_by_band(decisions: Iterable[Decision],
+                      edges: Sequence[float] = BAND_EDGES) -> dict[str, list[int]]:
+    """kind -> play_on decision counts per x band ([edges[i], edges[i+1]), the last band closed; outside the
+    edges clamped to the end bands): where on the pitch the with-ball play happens and where it stops."""
+    out: dict[str, list[int]] = {}
+    inner = edges[1:-1]
+    for d in decisions:
+        if d.mode != "play_on" or not math.isfinite(d.x):
+            continue
+        band = sum(d.x >= e for e in inner)
+        out.setdefault(d.kind, [0] * (len(edges) - 1))[band] += 1
+    return out
+
+
 def is_kick_decision(d: Decision) -> bool:
     """True for the decisions the calibration uses: play_on and a kick command."""
     return d.mode == "play_on" and d.command.startswith("(kick")
