@@ -182,9 +182,9 @@ _OFF_STEPS = (0.0, 0.35, 0.7)  # dash angles tried within the window that can pa
 
 
 def _option(ang: float, n: int, need: float, radius: float, cum: list[float],
-            mm: MoveModel) -> tuple[int, float, bool] | None:
-    """First (turns, |dash angle| after them, aimed at the ball) that covers `need` metres by cycle n; None
-    when none does.
+            mm: MoveModel) -> tuple[int, float, bool, bool] | None:
+    """First (turns, |dash angle| after them, aimed at the ball, back turned to it) that covers `need` metres
+    by cycle n; None when none does.
 
     ``ang`` = |angle| between the body and the ball's direction; ``need`` = distance to the ball - radius.
     After the turns the dash goes at the ball (the rate of its direction, less a rounding margin) or, when
@@ -205,25 +205,25 @@ def _option(ang: float, n: int, need: float, radius: float, cum: list[float],
         turned = cum[t]
         alpha = ang - turned
         if alpha <= 0.0:
-            return (t, 0.0, True)  # facing the ball: dash straight ahead
+            return (t, 0.0, True, False)  # facing the ball: dash straight ahead
         if _dir_rate(alpha, side, back) * _ROUND_SAFETY * r >= need:
-            return (t, alpha, True)
+            return (t, alpha, True, False)
         beta = 180.0 - ang - turned  # turning the back towards the ball and dashing backwards
         rate = back if beta <= 0.0 else _dir_rate(180.0 - beta, side, back) * _ROUND_SAFETY
         if rate * r >= need:
-            return (t, 180.0 - max(beta, 0.0), True)
+            return (t, 180.0 - max(beta, 0.0), True, True)
         lo = max(0.0, alpha - window)
         if lo < 90.0 and _dir_rate(lo, side, back) * r >= need:
             for frac in _OFF_STEPS:
                 theta = float(round(lo + (alpha - lo) * frac))
                 if _straight_ok(alpha - theta, dist, radius, _dir_rate(theta, side, back) * r):
-                    return (t, theta, False)
+                    return (t, theta, False, False)
         lo = max(0.0, beta - window)
         if beta > 0.0 and lo < 90.0 and _dir_rate(180.0 - lo, side, back) * r >= need:
             for frac in _OFF_STEPS:
                 theta = float(round(lo + (beta - lo) * frac))
                 if _straight_ok(beta - theta, dist, radius, _dir_rate(180.0 - theta, side, back) * r):
-                    return (t, 180.0 - theta, False)
+                    return (t, 180.0 - theta, False, True)
     return None
 
 
@@ -383,7 +383,7 @@ def chase_command(
     ps = math.sqrt(pvx * pvx + pvy * pvy)
     opt = _option(abs(rel), n, dist - radius, radius, _turn_capacity(ps, mm), mm) if dist > radius else None
     if opt is not None and opt[0] > 0:
-        diff = rel + 180.0 if opt[1] > 90.0 else rel
+        diff = rel + 180.0 if opt[3] else rel
         diff = (diff + 180.0) % 360.0 - 180.0
         moment = max(-mm.max_moment, min(mm.max_moment, diff * (1.0 + mm.inertia * ps)))
         return f"(turn {_fmt(moment)})"
