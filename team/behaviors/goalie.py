@@ -67,7 +67,7 @@ def catch_dir(x: float, y: float, body: float, ball: tuple[float, float]) -> flo
         # the ball in the rectangle's frame for this direction
         a = math.radians(rel - cand)
         along, lateral = d * math.cos(a), d * math.sin(a)
-        inside = CATCH_SAFETY <= along <= along_max + 1e-9 and abs(lateral) <= half_w + 1e-9
+        inside = CATCH_SAFETY - 1e-9 <= along <= along_max + 1e-9 and abs(lateral) <= half_w + 1e-9
         if inside and (best is None or abs(cand) < abs(best)):
             best = cand
     return best
