@@ -398,7 +398,7 @@ def test_after_our_kick_an_unseen_ball_is_where_the_kick_sent_it() -> None:
     """The world model learns of our kick only from the next sighting; until then the agent must not kick
     the (believed, stale) ball at its feet again."""
     a = agent(11)
-    v = view(x=44.0, y=0.0, body=0.0, ball=(44.6, 0.0))
+    v = view(x=38.0, y=0.0, body=0.0, ball=(38.6, 0.0))
     first = a.decide_view(v)
     assert cmd_of(first)[0] == "kick"
     stale = v._replace(ball_seen_ago=1)  # same belief, not seen this cycle

@@ -188,16 +188,13 @@ def _option(ang: float, n: int, need: float, radius: float, cum: list[float],
 
     ``ang`` = |angle| between the body and the ball's direction; ``need`` = distance to the ball - radius.
     After the turns the dash goes at the ball (the rate of its direction, less a rounding margin) or, when
-    that falls short, at an integer angle nearer the body axis (forwards or backwards) whose better rate
-    carries the player past the ball within ``radius`` sooner (exact: that angle is sent as it is). Only
-    angles within asin(radius / distance) of the ball's direction can pass it, and none helps when the best
-    rate there falls short of `need`: two cheap tests before any trigonometry.
+    that falls short, at an integer angle nearer the body axis (forwards or backwards, `_pass_angle`).
     """
     reach = mm.reach
     side = mm.side_rate
     back = mm.back_rate
     dist = need + radius
-    window = math.asin(min(1.0, radius / dist)) * RAD
+    window = -1.0  # asin(radius / dist) in degrees, computed when first needed (most calls return before)
     for t in range(min(_MAX_TURNS, n) + 1):
         r = reach[n - t]
         if r < need:
@@ -212,18 +209,33 @@ def _option(ang: float, n: int, need: float, radius: float, cum: list[float],
         rate = back if beta <= 0.0 else _dir_rate(180.0 - beta, side, back) * _ROUND_SAFETY
         if rate * r >= need:
             return (t, 180.0 - max(beta, 0.0), True, True)
-        lo = max(0.0, alpha - window)
-        if lo < 90.0 and _dir_rate(lo, side, back) * r >= need:
-            for frac in _OFF_STEPS:
-                theta = float(round(lo + (alpha - lo) * frac))
-                if _straight_ok(alpha - theta, dist, radius, _dir_rate(theta, side, back) * r):
-                    return (t, theta, False, False)
-        lo = max(0.0, beta - window)
-        if beta > 0.0 and lo < 90.0 and _dir_rate(180.0 - lo, side, back) * r >= need:
-            for frac in _OFF_STEPS:
-                theta = float(round(lo + (beta - lo) * frac))
-                if _straight_ok(beta - theta, dist, radius, _dir_rate(180.0 - theta, side, back) * r):
-                    return (t, 180.0 - theta, False, True)
+        if window < 0.0:
+            window = math.asin(min(1.0, radius / dist)) * RAD
+        theta = _pass_angle(alpha, False, window, need, dist, radius, r, side, back)
+        if theta is not None:
+            return (t, theta, False, False)
+        if beta > 0.0:
+            theta = _pass_angle(beta, True, window, need, dist, radius, r, side, back)
+            if theta is not None:
+                return (t, theta, False, True)
+    return None
+
+
+def _pass_angle(res: float, backwards: bool, window: float, need: float, dist: float, radius: float, r: float,
+                side: float, back: float) -> float | None:
+    """|Dash angle| (from the body) of an integer dash between the body axis (or its back, ``backwards``) and
+    a ball ``res`` > 0 degrees off it whose better rate carries the player past the ball within ``radius``;
+    None when none of the sampled angles does. Exact: that angle is sent as it is. Only angles within
+    ``window`` = asin(radius / dist) of the ball can pass it, and none helps when the best rate there falls
+    short of `need`: two cheap tests before any trigonometry."""
+    lo = max(0.0, res - window)
+    base = 180.0 if backwards else 0.0
+    if lo >= 90.0 or _dir_rate(abs(base - lo), side, back) * r < need:
+        return None
+    for frac in _OFF_STEPS:
+        theta = float(round(lo + (res - lo) * frac))
+        if _straight_ok(res - theta, dist, radius, _dir_rate(abs(base - theta), side, back) * r):
+            return abs(base - theta)
     return None
 
 
