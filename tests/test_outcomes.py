@@ -120,7 +120,7 @@ def _frames(n: int, players: dict[int, dict[tuple[str, int], tuple[float, float]
 
 
 def _run(kind: str, contacts: list[oc.Command], frames: dict[int, oc.Frame]) -> oc.MatchResult:
-    d = oc.Decision("play_on", 7, 0.0, 0.0, kind, KICK, "test", 0.8)
+    d = oc.Decision("play_on", 7, 0.25, -0.5, kind, KICK, "test", 0.8)
     kicks = [(c.time, c.text) for c in contacts if (c.team, c.unum) == (US, 7) and c.text.startswith("(kick")]
     matched = oc.match_decisions([d], kicks)
     assert matched == [(d, 100)]
@@ -145,6 +145,7 @@ def test_opponent_touch_next_is_not_kept() -> None:
                 oc.Command(104, THEM, 3, "(kick 20 0)")]
     r = _run("pass", contacts, frames)
     assert [(s.kept, s.next_team, s.next_unum, s.kind) for s in r.samples] == [(False, THEM, 3, "pass")]
+    assert (r.samples[0].x, r.samples[0].y) == (0.25, -0.5)  # the decision's logged position
     assert r.counts.samples == 1 and r.counts.decisions == 1
 
 

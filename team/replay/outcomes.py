@@ -91,6 +91,8 @@ class Sample:
     unum: int
     next_team: str
     next_unum: int
+    x: float = math.nan  # where the decision was made (the logged player position, our frame)
+    y: float = math.nan
 
 
 @dataclass
@@ -267,7 +269,7 @@ def outcomes(matched: Iterable[tuple[Decision, int | None]], touches: Sequence[T
             c.bad_p += 1
             continue
         c.samples += 1
-        res.samples.append(Sample(d.kind, d.p, nxt.team == team, t, d.unum, nxt.team, nxt.unum))
+        res.samples.append(Sample(d.kind, d.p, nxt.team == team, t, d.unum, nxt.team, nxt.unum, d.x, d.y))
     return res
 
 
