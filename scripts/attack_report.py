@@ -10,7 +10,9 @@ a line per side then counts the support round the ball when that side holds it p
 The next two give each side's restarts by kind: how long the taker waited and how often the other side
 touched the ball first after the kick, or within 30 cycles of it (team/replay/restarts.py). When the match
 directories hold our player logs at INFO, a last table counts our with-ball decisions a match by kind and
-x band: where our play with the ball happens and where it stops.
+x band: where our play with the ball happens and where it stops. The last lines give each side's passes
+from x = 0..26 (how many went forward, how many back) and where its players ahead of the ball stood
+(team/replay/forward.py).
 """
 
 from __future__ import annotations
@@ -25,6 +27,7 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
 from team.replay import depth as dp  # noqa: E402
+from team.replay import forward as fw  # noqa: E402
 from team.replay import outcomes as oc  # noqa: E402
 from team.replay import possession as ps  # noqa: E402
 from team.replay import restarts as rs  # noqa: E402
@@ -57,6 +60,8 @@ class Report:
     our_support: list[dp.SupportRow] = field(default_factory=list)
     their_support: list[dp.SupportRow] = field(default_factory=list)
     decisions: list[oc.Decision] = field(default_factory=list)  # our players' logged with-ball decisions
+    our_forward: list[fw.ForwardStats] = field(default_factory=list)
+    their_forward: list[fw.ForwardStats] = field(default_factory=list)
 
     def add(self, other: Report) -> None:
         """Pool another match into this one."""
@@ -85,7 +90,9 @@ def read_match(rcg: Path, rcl: Path, team: str) -> Report:
                   ps.chains(touches, frames, other, them) if them else [],
                   dp.depth_by_band(frames.values(), me), rs.restarts(frames, touches, team, me),
                   rs.restarts(frames, touches, other, them) if them else [],
-                  [support[me]], [support[them]] if them else [], decisions)
+                  [support[me]], [support[them]] if them else [], decisions,
+                  [fw.forward_play(touches, frames, team, me)],
+                  [fw.forward_play(touches, frames, other, them)] if them else [])
 
 
 def decision_table(title: str, decisions: list[oc.Decision], halves: int) -> str:
@@ -181,6 +188,11 @@ def main(argv: list[str] | None = None) -> int:
     print(restart_table(args.team, pooled.our_restarts))
     print(restart_table("opponents", pooled.their_restarts))
     print(decision_table(args.team, pooled.decisions, n))
+    for title, stats in ((args.team, pooled.our_forward), ("opponents", pooled.their_forward)):
+        total = fw.ForwardStats()
+        for st in stats:
+            total.add(st)
+        print(fw.format_forward(title, total, n))
     return 0
 
 
