@@ -83,6 +83,10 @@ def test_report_on_the_reference_half(shared_dir: Path, capsys: pytest.CaptureFi
     out = capsys.readouterr().out
     assert "HELIOS_A:" in out and "opponents:" in out and "per match:" in out
     assert "where the opponents' offside line and our most advanced player stood" in out
+    assert out.count("from x = 0..26.25") == 2  # the forward-play lines of both sides
+    rep = ar.read_match(*ar.match_files(str(rcg)), "HELIOS_A")
+    for st_ in (*rep.our_forward, *rep.their_forward):
+        assert 0 < st_.forward + st_.back <= st_.passes <= st_.touches
 
 
 def test_report_errors_are_one_line(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
