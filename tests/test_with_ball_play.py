@@ -225,3 +225,19 @@ def test_kind_risk_only_lowers_success(x: float, y: float, ox: float, oy: float)
     for k, p in with_risk.items():
         assert p <= without[k] + 1e-12, k
     assert any(with_risk[k] < without[k] for k in with_risk if k[0] in saved)
+
+
+def test_a_shot_that_cannot_go_in_says_so() -> None:
+    """Session 26's winger by their goal line (48.3, -17.4): a shot at the far side of the mouth runs too flat
+    to the line (shoot.MIN_APPROACH) and has no chance with nobody to block it; its reason said "nobody can
+    block" beside p 0. The check is the rule itself: |cos| of the path to the line's normal below the
+    limit."""
+    from team.tactics.shoot import MIN_APPROACH
+
+    snap = Snapshot(x=47.7, y=-17.5, ball_x=48.3, ball_y=-17.4, body=34.0)
+    shots = [a for a in rank_actions(snap) if a.kind == "shoot"]
+    flat = [a for a in shots if (52.5 - 48.3) / math.hypot(52.5 - 48.3, a.target[1] + 17.4) < MIN_APPROACH]
+    assert flat
+    for a in flat:
+        assert a.success == 0.0 and "cannot go in from here" in a.reason, a.reason
+    assert any("cannot go in" not in a.reason for a in shots)  # the near-post shots are on
