@@ -1,8 +1,9 @@
 """Forward play from a game log: each side's passes from its attacking band, and where its players ahead of
 the ball stood when the ball was played.
 
-Why: against helios our passes from x = 0..26 went back (session 26: 1.2 a half 5 m or more forward, 8.5
-3 m or more back) while helios' from the same band against us went forward (15 and 0.2). helios' players
+Why: against helios our passes from x = 0..26 went back (session 26, 10 halves: 1.1 a half 5 m or more
+forward, 10.7 3 m or more back) while helios' from the same band against us went forward (15.2 and 4.2,
+about as many passes in all). helios' players
 ahead of its ball stood between our lines or just ahead of the ball; ours waited on helios' offside line,
 beside a defender. Coordinates are in the side's own frame (it attacks +x).
 
