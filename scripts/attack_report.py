@@ -10,7 +10,8 @@ a line per side then counts the support round the ball when that side holds it p
 The next two give each side's restarts by kind: how long the taker waited and how often the other side
 touched the ball first after the kick, or within 30 cycles of it (team/replay/restarts.py). When the match
 directories hold our player logs at INFO, a last table counts our with-ball decisions a match by kind and
-x band: where our play with the ball happens and where it stops. The last lines give each side's passes
+x band: where our play with the ball happens and where it stops (a directory holding several game logs has
+its player logs left out, with a warning: they name no match). The last lines give each side's passes
 from x = 0..26 (how many went forward, how many back) and where its players ahead of the ball stood
 (team/replay/forward.py).
 """
@@ -33,6 +34,8 @@ from team.replay import possession as ps  # noqa: E402
 from team.replay import restarts as rs  # noqa: E402
 from team.replay.rcg import LogError  # noqa: E402
 
+log = logging.getLogger("attack_report")
+
 
 def match_files(arg: str) -> tuple[Path, Path]:
     """(rcg, rcl) of one argument: a directory holding one of each, or an .rcg with its .rcl beside it."""
@@ -46,6 +49,18 @@ def match_files(arg: str) -> tuple[Path, Path]:
         if rcl.is_file():
             return p, rcl
     raise ValueError(f"{p}: no {stem}.rcl beside it (the touches come from the rcl)")
+
+
+def match_logs(rcg: Path, team: str) -> list[Path]:
+    """Our player logs of the match `rcg`: those in its directory, unless that holds other game logs too
+    (the logs name no match: pooling them into each would count every match's decisions several times)."""
+    games = [p for pat in ("*.rcg", "*.rcg.gz") for p in rcg.parent.glob(pat)]
+    logs = list(oc.player_logs(rcg.parent, team).values())
+    if logs and len(games) > 1:
+        log.warning("%s: %d game logs in that directory: its player logs are left out of the decision "
+                    "table", rcg, len(games))
+        return []
+    return logs
 
 
 @dataclass
@@ -85,7 +100,7 @@ def read_match(rcg: Path, rcl: Path, team: str) -> Report:
     touches = oc.find_touches(oc.read_contacts(rcl), frames, sides)
     me, them = sides[team], sides.get(other) if other is not None else None
     support = dp.support_by_side(frames.values())
-    decisions = [d for log in oc.player_logs(rcg.parent, team).values() for d in oc.read_decisions(log)]
+    decisions = [d for log in match_logs(rcg, team) for d in oc.read_decisions(log)]
     return Report(ps.chains(touches, frames, team, me),
                   ps.chains(touches, frames, other, them) if them else [],
                   dp.depth_by_band(frames.values(), me), rs.restarts(frames, touches, team, me),

@@ -270,3 +270,22 @@ def test_attack_report_decision_table(shared_dir: Path, tmp_path: Path,
     i = out.index("HELIOS_A: with-ball decisions a match (play_on) by x")
     rows = {ln.split()[0]: [float(v) for v in ln.split()[1:]] for ln in out[i + 2:i + 5]}
     assert rows == {"pass": [0.0, 0.0, 2.0, 0.0], "shoot": [0.0, 0.0, 0.0, 1.0], "all": [0.0, 0.0, 2.0, 1.0]}
+
+
+def test_attack_report_leaves_out_logs_it_cannot_tell_apart(shared_dir: Path, tmp_path: Path,
+                                                             caplog: pytest.LogCaptureFixture) -> None:
+    """Two game logs in one directory with one set of player logs: whose decisions they are cannot be told, so
+    the decision table reads none of them (and says so) instead of counting them into each match."""
+    ar = load_script("attack_report")
+    src = shared_dir / "reference" / "matches"
+    for stem in ("a", "b"):
+        for ext in ("rcg.gz", "rcl.gz"):
+            (tmp_path / f"{stem}.{ext}").symlink_to(src / f"helios-vs-helios-synch-half.{ext}")
+    (tmp_path / "HELIOS_A-9.log").write_text(
+        HEADER + AGENT_FMT % ("play_on", 9, 3.0, 1.0, "pass", "(kick 50 0)", "why", 0.7) + "\n")
+    with caplog.at_level("WARNING"):
+        rep = ar.read_match(tmp_path / "a.rcg.gz", tmp_path / "a.rcl.gz", "HELIOS_A")
+    assert rep.decisions == [] and "2 game logs" in caplog.text
+    (tmp_path / "b.rcg.gz").unlink()  # the control: alone in its directory, the log is read
+    rep = ar.read_match(tmp_path / "a.rcg.gz", tmp_path / "a.rcl.gz", "HELIOS_A")
+    assert len(rep.decisions) == 1
