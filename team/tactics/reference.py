@@ -16,7 +16,8 @@ from pathlib import Path
 from team.body import body_params_from
 from team.replay import rcg as R
 from team.replay.stats import is_shot
-from team.tactics.decide import decide_with_ball
+from team.tactics.decide import decide_with_ball, rank_actions
+from team.tactics.evaluate import InterceptFn
 from team.tactics.snapshot import PlayerInfo, Snapshot
 
 PREP_CYCLES = 3  # the kicker's own next touch within this many cycles: a preparatory kick (skipped)
@@ -226,3 +227,41 @@ def format_report(rep: ReferenceReport) -> str:
                  f"{rep.agreement():.0%} (excluding lost balls); same receiver on their completed passes "
                  f"{rep.same_receiver}/{rep.passes}; mean decide {ms:.3f} ms CPU")
     return "\n".join(lines)
+
+
+FORWARD_AHEAD = 5.0  # m: a forward pass is taken this much nearer their goal line than the ball
+CHANCE_BAND = (0.0, 26.25)  # ball x of the kicks looked at (the kicker's frame): their half up to x = 26
+
+
+def best_forward_pass(snap: Snapshot, intercept: InterceptFn | None = None,
+                      ahead: float = FORWARD_AHEAD) -> float:
+    """Highest success our decision gives a pass or through pass taken at least `ahead` m up the pitch from
+    the ball (0 when there is none): is a forward pass on for the kicker at all?"""
+    best = 0.0
+    for a in rank_actions(snap, intercept):
+        if a.kind in ("pass", "through") and a.receive_at[0] >= snap.ball_x + ahead and a.success > best:
+            best = a.success
+    return best
+
+
+def forward_chances(rcg_path: str | Path, band: tuple[float, float] = CHANCE_BAND,
+                    ahead: float = FORWARD_AHEAD) -> dict[str, list[float]]:
+    """Team name -> best_forward_pass (with the skills' reach model, as the agent decides) at each of its
+    final play_on kicks from `band` in the log, every player known exactly (the show before the kick).
+
+    Why: against helios our passes from their half went back; this tells whether forward passes were on
+    (session 26: at 8 % of our kicks there, at 26 % of helios' against us)."""
+    from team.tactics.reach import skill_intercept
+
+    frames, kicks, types, goalie, _ = logged_kicks(rcg_path)
+    out: dict[str, list[float]] = {}
+    for kk in kicks:
+        if kk.theirs == "prep":
+            continue
+        f = frames[kk.k - 1]
+        snap = _snapshot(f, kk.slot, types, goalie)
+        if not band[0] <= snap.ball_x < band[1]:
+            continue
+        name = (f.team_l if kk.slot < 11 else f.team_r) or ("left" if kk.slot < 11 else "right")
+        out.setdefault(name, []).append(best_forward_pass(snap, skill_intercept(snap), ahead))
+    return out
