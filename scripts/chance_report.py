@@ -24,16 +24,6 @@ from team.tactics.reference import CHANCE_BAND, FORWARD_AHEAD, forward_chances  
 LEVELS = (0.5, 0.7, 0.9)
 
 
-def game_log(arg: str) -> Path:
-    """The .rcg of one argument: a match directory holding one, or the file itself."""
-    p = Path(arg)
-    if p.is_dir():
-        return oc.one_file(p, ("*.rcg", "*.rcg.gz"), ".rcg")
-    if not p.is_file():
-        raise ValueError(f"{p}: no such file or directory")
-    return p
-
-
 def format_chances(pooled: dict[str, list[float]], matches: int, ahead: float) -> str:
     """One line per side: its kicks a match and the shares with a forward pass at each level."""
     lines = []
@@ -64,7 +54,7 @@ def main(argv: list[str] | None = None) -> int:
     try:
         for i, m in enumerate(args.matches, 1):
             print(f"reading {i}/{len(args.matches)}: {m}", file=sys.stderr)
-            for name, ps in forward_chances(game_log(m), tuple(args.band), args.ahead).items():
+            for name, ps in forward_chances(oc.game_log_of(m), tuple(args.band), args.ahead).items():
                 pooled.setdefault(name, []).extend(ps)
     except (ValueError, OSError, LogError) as exc:
         print(f"chance_report: error: {exc}", file=sys.stderr)

@@ -30,16 +30,6 @@ from team.replay.rcg import LogError  # noqa: E402
 BANDS = (-52.5, -35.0, -17.5, 0.0, 17.5, 35.0, 52.5)
 
 
-def rcg_of(arg: str) -> Path:
-    """The .rcg of one argument: a directory holding one, or the file itself."""
-    p = Path(arg)
-    if p.is_dir():
-        return oc.one_file(p, ("*.rcg", "*.rcg.gz"), ".rcg")
-    if not p.is_file():
-        raise ValueError(f"{p}: no such file or directory")
-    return p
-
-
 def match_samples(rcg: Path, team: str, horizon: int) -> tuple[vf.ValueSamples, int, str]:
     """(samples, goals, opponent name) of one game; `team` must play in it."""
     frames, left, right = oc.read_frames(rcg)
@@ -106,7 +96,7 @@ def main(argv: list[str] | None = None) -> int:
     try:
         for i, m in enumerate(args.matches, 1):
             print(f"reading {i}/{len(args.matches)}: {m}", file=sys.stderr)
-            s, g, other = match_samples(rcg_of(m), args.team, args.horizon)
+            s, g, other = match_samples(oc.game_log_of(m), args.team, args.horizon)
             parts.append(s)
             goals += g
             opponents.add(other)

@@ -371,6 +371,17 @@ def format_table(cals: Sequence[KindCalibration], scale: float) -> str:
 # ------------------------------------------------------------------------------------------- I/O shell
 
 
+def game_log_of(arg: str | Path) -> Path:
+    """The .rcg an argument names: a match directory holding one (see one_file), or the file itself;
+    ValueError naming the path otherwise."""
+    p = Path(arg)
+    if p.is_dir():
+        return one_file(p, ("*.rcg", "*.rcg.gz"), ".rcg")
+    if not p.is_file():
+        raise ValueError(f"{p}: no such file or directory")
+    return p
+
+
 def one_file(directory: Path, patterns: tuple[str, ...], what: str) -> Path:
     """The one file of `directory` matching `patterns` (a running match's incomplete.* left out), else
     ValueError naming the directory."""
