@@ -174,11 +174,14 @@ def _reason(kind: str, o: Outcome) -> str:
     """Short human-readable account of an outcome (built only for returned actions)."""
     opp = f"opp {o.who_opp}@{o.t_opp:.1f}" if o.t_opp < NEVER else "no opp"
     if kind == "shoot":
-        blk = ("first blocker: the assumed goalie" if o.who_opp == ASSUMED_GOALIE
-               else f"first blocker {o.who_opp}" if o.who_opp
-               # unblocked and still no chance: too flat to the goal line (shoot.MIN_APPROACH) or too wide
-               else "nobody can block, but it cannot go in from here" if o.success < 1e-3
-               else "nobody can block")
+        if o.who_opp == ASSUMED_GOALIE:
+            blk = "first blocker: the assumed goalie"
+        elif o.who_opp:
+            blk = f"first blocker {o.who_opp}"
+        elif o.success < 1e-3:  # unblocked, no chance: too flat to the goal line (shoot.MIN_APPROACH) or wide
+            blk = "nobody can block, but it cannot go in from here"
+        else:
+            blk = "nobody can block"
         return f"shot crosses the line in {o.cycle:.0f}, {blk}"
     if kind == "hold":
         return f"hold: nearest opp {o.who_opp} in {o.t_opp:.1f}"
