@@ -411,12 +411,12 @@ def run_player(args: argparse.Namespace) -> int:
         print(f"player {team}-{unum}: {exc}", file=sys.stderr)
         status = 2
     finally:
+        with contextlib.suppress(OSError):
+            conn.bye()  # first: the server frees the slot even if what follows is cut short
         timing_log.info("%s", loop.timer.summary())
         if args.log_dir:
             with contextlib.suppress(OSError):
                 loop.timer.dump(Path(args.log_dir) / f"{team}-{unum}.timing")
-        with contextlib.suppress(OSError):
-            conn.bye()
         if belief is not None:
             belief.close()
     return status

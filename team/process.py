@@ -30,10 +30,17 @@ def setup_logging(level: str, log_dir: str | None, name: str) -> None:
 
 
 def _interrupt(signum: int, frame: object) -> None:
+    """Raise KeyboardInterrupt for the first signal only, then ignore SIGINT/SIGTERM.
+
+    A second signal (the launcher's SIGTERM after its SIGINT, on a loaded machine) must not cut the
+    clean-up short: it would stop the (bye) in the player's ``finally``. SIGKILL stays the hard stop.
+    """
+    signal.signal(signal.SIGTERM, signal.SIG_IGN)
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
     raise KeyboardInterrupt
 
 
 def stop_on_signals() -> None:
-    """Turn SIGTERM and SIGINT into KeyboardInterrupt (SIGINT is ignored in background jobs otherwise)."""
+    """Turn the first SIGTERM or SIGINT into KeyboardInterrupt (even where SIGINT was ignored at start)."""
     signal.signal(signal.SIGTERM, _interrupt)
     signal.signal(signal.SIGINT, _interrupt)
