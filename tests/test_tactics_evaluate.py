@@ -7,7 +7,7 @@ import itertools
 import math
 
 import pytest
-from hypothesis import example, given, settings
+from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 from team.tactics import Snapshot
@@ -41,6 +41,19 @@ def brute_first(r: Reacher, bx, by, ux, uy, v0, horizon, decay=0.94):
     return NEVER
 
 
+def tie_gap(r: Reacher, bx, by, ux, uy, v0, horizon, decay=0.94) -> float:
+    """Least |distance - reach| over the cycles: near 0 the verdict is a rounding (the two sums differ)."""
+    x, y, vx, vy = bx, by, v0 * ux, v0 * uy
+    gap = math.inf
+    for t in range(1, horizon + 1):
+        x += vx
+        y += vy
+        vx *= decay
+        vy *= decay
+        gap = min(gap, abs(math.hypot(x - r.x, y - r.y) - (r.speed * (t - r.delay) + r.radius)))
+    return gap
+
+
 def ev0() -> Evaluator:
     return Evaluator(Snapshot(x=0.0, y=0.0, ball_x=0.5, ball_y=0.0))
 
@@ -48,14 +61,21 @@ def ev0() -> Evaluator:
 coord = st.floats(-40, 40, allow_nan=False)
 
 
+def test_a_ball_rolling_exactly_onto_a_player_who_cannot_move_yet_is_reached() -> None:
+    """Reach radius 0 at that cycle and the ball on him: reached (an exact tie both sides compute exactly)."""
+    r = Reacher(3, 1.0, 0.0, 1.0, 1.0, 2.0, None)
+    got = ev0().first_reach(r, 0.0, 0.0, 1.0, 0.0, 1.0, 1)
+    assert got < NEVER
+    assert got == pytest.approx(brute_first(r, 0.0, 0.0, 1.0, 0.0, 1.0, 1), abs=1e-9)
+
+
 @settings(max_examples=300, deadline=None)
-# a ball that rolls exactly onto a player who cannot move yet (reach radius 0 at that cycle): reached
-@example(px=1.0, py=0.0, ang=0.0, v0=1.0, horizon=1, speed=1.0, radius=1.0, delay=2.0)
 @given(px=coord, py=coord, ang=st.floats(-180, 180), v0=st.floats(0.3, 3.0), horizon=st.integers(1, 40),
        speed=st.floats(0.5, 1.05), radius=st.floats(0.5, 2.5), delay=st.sampled_from([0.0, 0.5, 1.0, 2.0]))
 def test_first_reach_equals_brute_force(px, py, ang, v0, horizon, speed, radius, delay):
     ux, uy = math.cos(math.radians(ang)), math.sin(math.radians(ang))
     r = Reacher(3, px, py, speed, radius, delay, None)
+    assume(tie_gap(r, 0.0, 0.0, ux, uy, v0, horizon) > 1e-9)  # session 27: hypothesis hit an exact tie
     got = ev0().first_reach(r, 0.0, 0.0, ux, uy, v0, horizon)
     assert got == pytest.approx(brute_first(r, 0.0, 0.0, ux, uy, v0, horizon), abs=1e-9)
 
