@@ -208,8 +208,9 @@ def test_nobody_of_ours_touches_our_shot_on_its_way_in() -> None:
 
 @settings(max_examples=40, deadline=None)
 @given(x=st.floats(-40.0, 40.0), y=st.floats(-25.0, 25.0), ox=st.floats(-8.0, 8.0), oy=st.floats(-8.0, 8.0))
-def test_kind_risk_only_lowers_success(x: float, y: float, ox: float, oy: float) -> None:
-    """The per-kind margin correction (KIND_RISK) takes cycles off: no action becomes likelier to succeed."""
+def test_kind_risk_moves_success_by_its_sign(x: float, y: float, ox: float, oy: float) -> None:
+    """The per-kind margin correction (KIND_RISK) takes cycles off (a negative one adds them): an action of
+    a kind with a positive risk never becomes likelier to succeed, a negative risk never less likely."""
     import team.tactics.decide as dec
 
     snap = Snapshot(x=x, y=y, ball_x=x + 0.6, ball_y=y, teammates=(PlayerInfo(7, x + 10.0, y + 5.0),),
@@ -223,8 +224,12 @@ def test_kind_risk_only_lowers_success(x: float, y: float, ox: float, oy: float)
         dec.KIND_RISK = saved
     assert with_risk.keys() == without.keys()
     for k, p in with_risk.items():
-        assert p <= without[k] + 1e-12, k
-    assert any(with_risk[k] < without[k] for k in with_risk if k[0] in saved)
+        risk = saved.get(k[0], 0.0)
+        if risk >= 0.0:
+            assert p <= without[k] + 1e-12, k
+        else:
+            assert p >= without[k] - 1e-12, k
+    assert any(with_risk[k] < without[k] for k in with_risk if saved.get(k[0], 0.0) > 0.0)
 
 
 def test_a_shot_that_cannot_go_in_says_so() -> None:
