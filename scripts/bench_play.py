@@ -32,6 +32,7 @@ TEAM_CONF = ROOT / "conf" / "team.yaml"
 SETPLAYS = ("kick_off", "free_kick", "kick_in", "corner_kick", "goal_kick", "indirect_free_kick")
 PERIODS = 6  # the conceded goals are counted per sixth of the half (500 cycles of 3000)
 JUMP = 3.0  # m per cycle: a larger displacement is a move / the referee's push, not running
+TAKER_RADIUS = 2.0  # m: a player this near the ball at our kick-in or corner is its taker (outside by rule)
 _REF = re.compile(r"^(\d+),(\d+)\t\(referee (\S+)\)")
 
 
@@ -73,6 +74,7 @@ def run_figures(rcg: Path, side: str = "l") -> tuple[list[float], list[int], int
     slots = [slot_index(side, u) for u in range(1, 12)]
     # the pauses after an offence of the mode's side (a catch is none): the server clears that side's players
     offences = {f"{b}_{side}" for b in PAUSE_BASES if b != "goalie_catch_ball"}
+    on_line = {f"kick_in_{side}", f"corner_kick_{side}"}
     run = [0.0] * 11
     out = [0] * 11
     pushed = 0
@@ -89,8 +91,12 @@ def run_figures(rcg: Path, side: str = "l") -> tuple[list[float], list[int], int
                 elif f.playmode in offences and f.playmode == prev_mode:
                     pushed += 1  # (as offside is called the server moves offside players too: unavoidable)
         if f.time != last_time or f.stime == 0:
+            restart = f.playmode in on_line
             for i, s in enumerate(slots):
                 if abs(pos[s][0]) > 52.5 or abs(pos[s][1]) > 34.0:
+                    # the taker of our kick-in or corner must stand beside the ball on the line: not lost
+                    if restart and math.hypot(pos[s][0] - f.ball[0], pos[s][1] - f.ball[1]) < TAKER_RADIUS:
+                        continue
                     out[i] += 1
         prev, last_time, prev_mode = pos.copy(), f.time, f.playmode
     return run, out, pushed

@@ -160,6 +160,28 @@ def test_run_figures_count_the_servers_pushes_after_our_offence_only(tmp_path: P
     assert run[9] == pytest.approx(0.0) and run[10] == pytest.approx(0.0)
 
 
+def test_run_figures_leave_out_our_kick_in_taker_only(tmp_path: Path) -> None:
+    """By hand: at our kick-in l5 stands beside the ball outside the touchline (its taker, by rule: not
+    counted) and l6 stands outside 10 m away (counted); once play is on l5 outside counts; at their
+    kick-in our l7 outside beside the ball counts too. Counts are shows of distinct cycles."""
+    from team.replay.rcg import slot_index
+    from team.replay.synth import SynthLog
+
+    g = SynthLog("DelaunayFC", "Other")
+    l5, l6, l7 = slot_index("l", 5), slot_index("l", 6), slot_index("l", 7)
+    for _ in range(4):
+        g.show(playmode="kick_in_l", ball=(0.3, 34.0, 0.0, 0.0), moves={l5: (0.0, 34.4), l6: (10.0, 34.5)})
+    for _ in range(3):
+        g.show(playmode="play_on", ball=(0.3, 33.0, 0.0, 0.0))
+    g.show(playmode="play_on", moves={l5: (0.0, 20.0), l6: (10.0, 20.0)})
+    for _ in range(2):
+        g.show(playmode="kick_in_r", ball=(20.0, -34.0, 0.0, 0.0), moves={l7: (20.0, -34.5)})
+    _run, out, _pushed = _bench_play().run_figures(g.write(tmp_path / "k.rcg"))
+    assert out[4] == 3  # l5: the three play_on shows only
+    assert out[5] == 7  # l6: four kick-in shows and three play_on
+    assert out[6] == 2  # l7 beside the ball at their kick-in
+
+
 def test_helios_is_found_by_its_env_var_and_its_absence_is_one_line(monkeypatch, tmp_path: Path,
                                                                     capsys) -> None:
     """$HELIOS_BASE names helios-base's build directory; with no start script there the bench refuses in one
