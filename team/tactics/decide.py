@@ -52,10 +52,10 @@ PASS_EXTRA = 6  # cycles beyond the ball's arrival at the target still checked
 # clears 0.90 / 0.50, through passes 0.83 / 0.30, passes 0.76 / 0.63): 1.0, 2.5, 2.25, 2.0. Refitted in
 # session 27 on session 26's main run against helios (10 halves, 2541 decisions): passes kept 0.85 at a mean
 # p of 0.78 (-1.25), dribbles 0.87 at 0.88 but those below p 0.4 kept 0.78 (-2, the grid's edge), clears
-# 0.54 at 0.74 (+3.25), through passes 0.58 at 0.63 (+0.5). With the refit (branch exp-cal27, 20 halves)
-# helios scored 1.95 a half (main 2.17 over 30), we cleared a third as often from our half and passed 5 m+
-# forward from x = 0..26 2.3 times a half (1.1); its own outcomes refit within 0.5 cycle but through passes
-# (+1.25).
+# 0.54 at 0.74 (+3.25), through passes 0.58 at 0.63 (+0.5). With the refit helios scored 1.87 a half over
+# 30 halves (the play before: 2.17 over 30; within the runs' scatter), we cleared a third as often from our
+# half and passed 5 m+ forward from x = 0..26 1.5-2.3 times a half (1.1); its own outcomes refit within 0.5
+# cycle but through passes (+1.25).
 KIND_RISK = {"pass": -0.25, "through": 3.0, "dribble": 0.25, "clear": 5.25}
 # ... and taken off again for any kick from inside our penalty area: of our kicks of 1.5 m/cycle or more
 # from there (nine helios halves of session 4), 31 of the 72 that stayed in play went to helios, whose
