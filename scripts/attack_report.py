@@ -39,11 +39,10 @@ log = logging.getLogger("attack_report")
 
 def match_files(arg: str) -> tuple[Path, Path]:
     """(rcg, rcl) of one argument: a directory holding one of each, or an .rcg with its .rcl beside it."""
-    p = Path(arg)
-    if p.is_dir():
-        return oc.one_file(p, ("*.rcg", "*.rcg.gz"), ".rcg"), oc.one_file(p, ("*.rcl", "*.rcl.gz"), ".rcl")
-    if not p.is_file():
-        raise ValueError(f"{p}: no such file or directory")
+    rcg = oc.game_log_of(arg)
+    if Path(arg).is_dir():
+        return rcg, oc.one_file(Path(arg), ("*.rcl", "*.rcl.gz"), ".rcl")
+    p = rcg
     stem = p.name[:-7] if p.name.endswith(".rcg.gz") else p.stem
     for rcl in (p.with_name(stem + ".rcl"), p.with_name(stem + ".rcl.gz")):
         if rcl.is_file():

@@ -24,16 +24,22 @@ from team.tactics.evaluate import (
 )
 
 
-def brute_first(r: Reacher, bx, by, ux, uy, v0, horizon, decay=0.94):
-    """Step the ball cycle by cycle; the player reaches it when within radius + speed * (t - delay).
-
-    Returns the cycle minus the fraction of a cycle to spare at that moment (slack / speed, at most 1)."""
+def ball_steps(bx, by, ux, uy, v0, horizon, decay=0.94):
+    """(t, x, y) of the ball after each cycle t = 1..horizon, stepped as the doc says."""
     x, y, vx, vy = bx, by, v0 * ux, v0 * uy
     for t in range(1, horizon + 1):
         x += vx
         y += vy
         vx *= decay
         vy *= decay
+        yield t, x, y
+
+
+def brute_first(r: Reacher, bx, by, ux, uy, v0, horizon, decay=0.94):
+    """Step the ball cycle by cycle; the player reaches it when within radius + speed * (t - delay).
+
+    Returns the cycle minus the fraction of a cycle to spare at that moment (slack / speed, at most 1)."""
+    for t, x, y in ball_steps(bx, by, ux, uy, v0, horizon, decay):
         reach = r.speed * (t - r.delay) + r.radius
         dist = math.hypot(x - r.x, y - r.y)
         if reach >= 0 and dist <= reach:
@@ -43,15 +49,8 @@ def brute_first(r: Reacher, bx, by, ux, uy, v0, horizon, decay=0.94):
 
 def tie_gap(r: Reacher, bx, by, ux, uy, v0, horizon, decay=0.94) -> float:
     """Least |distance - reach| over the cycles: near 0 the verdict is a rounding (the two sums differ)."""
-    x, y, vx, vy = bx, by, v0 * ux, v0 * uy
-    gap = math.inf
-    for t in range(1, horizon + 1):
-        x += vx
-        y += vy
-        vx *= decay
-        vy *= decay
-        gap = min(gap, abs(math.hypot(x - r.x, y - r.y) - (r.speed * (t - r.delay) + r.radius)))
-    return gap
+    return min(abs(math.hypot(x - r.x, y - r.y) - (r.speed * (t - r.delay) + r.radius))
+               for t, x, y in ball_steps(bx, by, ux, uy, v0, horizon, decay))
 
 
 def ev0() -> Evaluator:
