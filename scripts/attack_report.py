@@ -53,8 +53,7 @@ def match_files(arg: str) -> tuple[Path, Path]:
 def match_logs(rcg: Path, team: str) -> list[Path]:
     """Our player logs of the match `rcg`: those in its directory, unless that holds other game logs too
     (the logs name no match: pooling them into each would count every match's decisions several times)."""
-    games = [p for pat in ("*.rcg", "*.rcg.gz") for p in rcg.parent.glob(pat)
-             if not p.name.startswith("incomplete.")]  # (a running match's, as oc.one_file leaves out)
+    games = oc.match_files_in(rcg.parent)
     logs = list(oc.player_logs(rcg.parent, team).values())
     if logs and len(games) > 1:
         log.warning("%s: %d game logs in that directory: its player logs are left out of the decision "

@@ -15,7 +15,7 @@ import sys
 from pathlib import Path
 
 from team.replay.backpass import catch_calls, needless_refusals, refusals, team_sides
-from team.replay.outcomes import one_file, player_logs
+from team.replay.outcomes import match_files_in, one_file, player_logs
 from team.replay.rcg import LogError
 
 TEAM = "DelaunayFC"
@@ -27,15 +27,11 @@ def halves(paths: list[str]) -> list[Path]:
     for p in map(Path, paths):
         if not p.is_dir():
             raise ValueError(f"{p}: not a directory")
-        found = sorted(d for d in [p, *p.glob("half*")] if d.is_dir() and _has_rcg(d))
+        found = sorted(d for d in [p, *p.glob("half*")] if d.is_dir() and match_files_in(d))
         if not found:
             raise ValueError(f"{p}: no .rcg in it or in its half*/ directories")
         out.extend(found)
     return out
-
-
-def _has_rcg(d: Path) -> bool:
-    return any(not f.name.startswith("incomplete.") for f in [*d.glob("*.rcg"), *d.glob("*.rcg.gz")])
 
 
 def report(d: Path, team: str = TEAM) -> tuple[int, int, int, int, int]:

@@ -24,6 +24,7 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
 from team.behaviors import goalie as gk  # noqa: E402
+from team.replay.outcomes import match_files_in  # noqa: E402
 from team.replay.rcg import LogError, ShowFrame, read_rcg, slot_index  # noqa: E402
 
 KICK_JUMP = 0.3  # m/cycle of speed beyond the decayed one: the ball was kicked
@@ -119,8 +120,7 @@ def rcg_paths(arg: str) -> list[Path]:
     an aborted half's dangling incomplete.rcg link is left out)."""
     p = Path(arg)
     if p.is_dir():
-        found = sorted(p.glob("*.rcg")) + sorted(p.glob("*.rcg.gz")) + sorted(p.glob("*/*.rcg"))
-        found = [q for q in found if q.is_file()]
+        found = [q for d in (p, *sorted(d for d in p.iterdir() if d.is_dir())) for q in match_files_in(d)]
         if not found:
             raise FileNotFoundError(f"{arg}: no .rcg in this directory or its subdirectories")
         return found

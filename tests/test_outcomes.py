@@ -289,3 +289,17 @@ def test_attack_report_leaves_out_logs_it_cannot_tell_apart(shared_dir: Path, tm
     (tmp_path / "b.rcg.gz").unlink()  # the control: alone in its directory, the log is read
     rep = ar.read_match(tmp_path / "a.rcg.gz", tmp_path / "a.rcl.gz", "HELIOS_A")
     assert len(rep.decisions) == 1
+
+
+def test_match_files_in_leaves_out_the_servers_incomplete_files(tmp_path: Path) -> None:
+    """A running match's incomplete.rcg (a file) and an aborted one's (a dangling link) are no game logs;
+    real ones, gzipped or not, are, sorted; other patterns are honoured."""
+    for name in ("b.rcg", "a.rcg.gz", "incomplete.rcg", "x.rcl", "incomplete.rcl"):
+        (tmp_path / name).write_text("")
+    (tmp_path / "sub").mkdir()
+    (tmp_path / "sub" / "incomplete.rcg").symlink_to(tmp_path / "sub" / "gone.rcg")
+    assert oc.match_files_in(tmp_path) == [tmp_path / "a.rcg.gz", tmp_path / "b.rcg"]
+    assert oc.match_files_in(tmp_path, ("*.rcl",)) == [tmp_path / "x.rcl"]
+    assert oc.match_files_in(tmp_path / "sub") == []
+    with pytest.raises(ValueError, match=r"several \.rcg files"):
+        oc.one_file(tmp_path, ("*.rcg", "*.rcg.gz"), ".rcg")

@@ -382,10 +382,17 @@ def game_log_of(arg: str | Path) -> Path:
     return p
 
 
+def match_files_in(directory: Path, patterns: tuple[str, ...] = ("*.rcg", "*.rcg.gz")) -> list[Path]:
+    """The files of `directory` matching `patterns` (game logs by default), sorted; the server's
+    incomplete.* (a running match's, or an aborted one's dangling link) left out."""
+    return sorted(p for p in {p for pat in patterns for p in directory.glob(pat)}
+                  if not p.name.startswith("incomplete."))
+
+
 def one_file(directory: Path, patterns: tuple[str, ...], what: str) -> Path:
-    """The one file of `directory` matching `patterns` (a running match's incomplete.* left out), else
-    ValueError naming the directory."""
-    found = sorted({p for pat in patterns for p in directory.glob(pat)} - set(directory.glob("incomplete.*")))
+    """The one file of `directory` matching `patterns` (see match_files_in), else ValueError naming the
+    directory."""
+    found = match_files_in(directory, patterns)
     if not found:
         raise ValueError(f"{directory}: no {what} file")
     if len(found) > 1:
