@@ -85,6 +85,7 @@ def test_first_reach_equals_brute_force(px, py, ang, v0, horizon, speed, radius,
 def test_first_of_is_the_minimum(pts, ang, v0):
     ux, uy = math.cos(math.radians(ang)), math.sin(math.radians(ang))
     rs = [Reacher(i + 1, x, y, 1.0, 1.085, 0.5, None) for i, (x, y) in enumerate(pts)]
+    assume(all(tie_gap(r, 0.0, 0.0, ux, uy, v0, 30) > 1e-9 for r in rs))  # as in first_reach's test: no draws
     t, who = ev0().first_of(rs, 0.0, 0.0, ux, uy, v0, 30)
     times = [brute_first(r, 0.0, 0.0, ux, uy, v0, 30) for r in rs]
     assert t == pytest.approx(min(times), abs=1e-9)
