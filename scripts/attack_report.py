@@ -42,12 +42,11 @@ def match_files(arg: str) -> tuple[Path, Path]:
     rcg = oc.game_log_of(arg)
     if Path(arg).is_dir():
         return rcg, oc.one_file(Path(arg), ("*.rcl", "*.rcl.gz"), ".rcl")
-    p = rcg
-    stem = p.name[:-7] if p.name.endswith(".rcg.gz") else p.stem
-    for rcl in (p.with_name(stem + ".rcl"), p.with_name(stem + ".rcl.gz")):
+    stem = rcg.name[:-7] if rcg.name.endswith(".rcg.gz") else rcg.stem
+    for rcl in (rcg.with_name(stem + ".rcl"), rcg.with_name(stem + ".rcl.gz")):
         if rcl.is_file():
-            return p, rcl
-    raise ValueError(f"{p}: no {stem}.rcl beside it (the touches come from the rcl)")
+            return rcg, rcl
+    raise ValueError(f"{rcg}: no {stem}.rcl beside it (the touches come from the rcl)")
 
 
 def match_logs(rcg: Path, team: str) -> list[Path]:

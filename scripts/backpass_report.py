@@ -15,7 +15,7 @@ import sys
 from pathlib import Path
 
 from team.replay.backpass import catch_calls, needless_refusals, refusals, team_sides
-from team.replay.outcomes import match_files_in, one_file, player_logs
+from team.replay.outcomes import game_log_of, match_files_in, one_file, player_logs
 from team.replay.rcg import LogError
 
 TEAM = "DelaunayFC"
@@ -36,7 +36,7 @@ def halves(paths: list[str]) -> list[Path]:
 
 def report(d: Path, team: str = TEAM) -> tuple[int, int, int, int, int]:
     """(our catches judged, our back passes, model disagreements, refusals, needless refusals)."""
-    rcg = one_file(d, ("*.rcg", "*.rcg.gz"), ".rcg")
+    rcg = game_log_of(d)
     rcl = one_file(d, ("*.rcl", "*.rcl.gz"), ".rcl")
     side = team_sides(rcg).get(team)
     if side is None:

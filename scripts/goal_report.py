@@ -120,7 +120,8 @@ def rcg_paths(arg: str) -> list[Path]:
     an aborted half's dangling incomplete.rcg link is left out)."""
     p = Path(arg)
     if p.is_dir():
-        found = [q for d in (p, *sorted(d for d in p.iterdir() if d.is_dir())) for q in match_files_in(d)]
+        subdirs = sorted(q for q in p.iterdir() if q.is_dir())
+        found = [rcg for d in (p, *subdirs) for rcg in match_files_in(d)]
         if not found:
             raise FileNotFoundError(f"{arg}: no .rcg in this directory or its subdirectories")
         return found

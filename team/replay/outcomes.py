@@ -371,18 +371,21 @@ def format_table(cals: Sequence[KindCalibration], scale: float) -> str:
 # ------------------------------------------------------------------------------------------- I/O shell
 
 
+GAME_LOGS = ("*.rcg", "*.rcg.gz")  # the server's game logs, plain or gzipped
+
+
 def game_log_of(arg: str | Path) -> Path:
     """The .rcg an argument names: a match directory holding one (see one_file), or the file itself;
     ValueError naming the path otherwise."""
     p = Path(arg)
     if p.is_dir():
-        return one_file(p, ("*.rcg", "*.rcg.gz"), ".rcg")
+        return one_file(p, GAME_LOGS, ".rcg")
     if not p.is_file():
         raise ValueError(f"{p}: no such file or directory")
     return p
 
 
-def match_files_in(directory: Path, patterns: tuple[str, ...] = ("*.rcg", "*.rcg.gz")) -> list[Path]:
+def match_files_in(directory: Path, patterns: tuple[str, ...] = GAME_LOGS) -> list[Path]:
     """The files of `directory` matching `patterns` (game logs by default), sorted; the server's
     incomplete.* (a running match's, or an aborted one's dangling link) left out."""
     return sorted(p for p in {p for pat in patterns for p in directory.glob(pat)}
@@ -461,7 +464,7 @@ def match_directory(directory: str | Path, team: str = "DelaunayFC") -> MatchRes
     d = Path(directory)
     if not d.is_dir():
         raise ValueError(f"{d}: no such directory")
-    rcg = one_file(d, ("*.rcg", "*.rcg.gz"), ".rcg")
+    rcg = one_file(d, GAME_LOGS, ".rcg")
     rcl = one_file(d, ("*.rcl", "*.rcl.gz"), ".rcl")
     logs = player_logs(d, team)
     if not logs:
