@@ -34,7 +34,7 @@ from team.skills.move_to import move_to
 from team.skills.neck import body_relative
 from team.tactics import block as bk
 from team.tactics import get_open as go
-from team.tactics.snapshot import Action, PlayerInfo
+from team.tactics.snapshot import Action, PlayerInfo, players_of
 from team.tactics.valuation import HAND, Valuation
 from team.world.last_kick import KICK_SAY, OURS, SELF, LastKick, kicker_of_jump
 
@@ -175,16 +175,6 @@ UNKNOWN_NEAR = 4.0  # m: unnamed players this near count as opponents (see _oppo
 BALL_LOST_CONF = 0.2  # below this world-model ball confidence the ball counts as unknown (neck scans)
 
 
-def _conf(t: Any) -> float:
-    return max(0.0, 1.0 - math.sqrt(max(float(t.pos_var), 0.0)) / 5.0)
-
-
-def _infos(tracks: Any, types: Mapping[int, int] | None = None) -> tuple[PlayerInfo, ...]:
-    kinds = types or {}
-    return tuple(PlayerInfo(int(t.unum or 0), float(t.x), float(t.y), _conf(t), float(t.vx), float(t.vy),
-                            t.body, bool(t.goalie), kinds.get(int(t.unum or 0), -1)) for t in tracks)
-
-
 def view_of(world: Any) -> View:
     """Snapshot of the WorldModel attributes the agent uses (the only place that knows their names)."""
     ball = world.ball
@@ -197,7 +187,8 @@ def view_of(world: Any) -> View:
     return View(
         world.play_mode, world.side, world.x, world.y, world.vx, world.vy, world.body, world.neck,
         ball_pos, ball_vel, world.stamina, world.effort, world.body_params,
-        _infos(world.teammates, mates), _infos(_opponents_of(world)), world.view_width, world.ball_seen_ago,
+        players_of(world.teammates, mates), players_of(_opponents_of(world)), world.view_width,
+        world.ball_seen_ago,
         float(getattr(world, "capacity", 1e9)), _half_left(world),
         getattr(world, "type_params", None), int(getattr(world.me, "type_id", 0)), mates,
         int(world.time), int(getattr(world, "mate_kick_time", -1)), int(getattr(world.me, "frozen", 0)),

@@ -118,18 +118,17 @@ class Action:
     receive_cycle: float = 0.0
 
 
-def _conf_of(track: Any) -> float:
+def track_conf(track: Any) -> float:
     """Confidence of a world-model track: 1 when exact, towards 0 as its position sd grows to 5 m."""
     var = float(getattr(track, "pos_var", 0.0))
     return max(0.0, 1.0 - math.sqrt(max(var, 0.0)) / 5.0)
 
 
-def _players(tracks: Iterable[Any]) -> tuple[PlayerInfo, ...]:
-    out = []
-    for t in tracks:
-        out.append(PlayerInfo(int(t.unum or 0), float(t.x), float(t.y), _conf_of(t), float(t.vx), float(t.vy),
-                              t.body, bool(t.goalie)))
-    return tuple(out)
+def players_of(tracks: Iterable[Any], types: Mapping[int, int] | None = None) -> tuple[PlayerInfo, ...]:
+    """PlayerInfo of world-model tracks; ``types`` maps a unum to his player type where known."""
+    kinds = types or {}
+    return tuple(PlayerInfo(int(t.unum or 0), float(t.x), float(t.y), track_conf(t), float(t.vx), float(t.vy),
+                            t.body, bool(t.goalie), kinds.get(int(t.unum or 0), -1)) for t in tracks)
 
 
 def snapshot_from_world(world: Any) -> Snapshot:
@@ -142,7 +141,7 @@ def snapshot_from_world(world: Any) -> Snapshot:
     return Snapshot(
         x=world.x, y=world.y, vx=world.vx, vy=world.vy, body=world.body,
         ball_x=world.ball_x, ball_y=world.ball_y, ball_vx=world.ball_vx, ball_vy=world.ball_vy,
-        teammates=_players(world.teammates), opponents=_players(world.opponents),
+        teammates=players_of(world.teammates), opponents=players_of(world.opponents),
         play_mode=world.play_mode, unum=int(world.unum), ptype=int(me.type_id), types=types,
         goalie=bool(getattr(me, "goalie", False)),
     )
