@@ -93,6 +93,8 @@ class Sample:
     next_unum: int
     x: float = math.nan  # where the decision was made (the logged player position, our frame)
     y: float = math.nan
+    command: str = ""  # the logged command and reason (team.replay.hindsight rebuilds the kick from them)
+    reason: str = ""
 
 
 @dataclass
@@ -269,7 +271,8 @@ def outcomes(matched: Iterable[tuple[Decision, int | None]], touches: Sequence[T
             c.bad_p += 1
             continue
         c.samples += 1
-        res.samples.append(Sample(d.kind, d.p, nxt.team == team, t, d.unum, nxt.team, nxt.unum, d.x, d.y))
+        res.samples.append(Sample(d.kind, d.p, nxt.team == team, t, d.unum, nxt.team, nxt.unum, d.x, d.y,
+                                  d.command, d.reason))
     return res
 
 
@@ -414,7 +417,10 @@ def player_logs(directory: Path, team: str) -> dict[int, Path]:
     return out
 
 
-def read_frames(rcg_path: Path) -> tuple[dict[int, Frame], str | None, str | None]:
+FramesRead = tuple[dict[int, Frame], str | None, str | None]  # read_frames: frames by cycle, left, right
+
+
+def read_frames(rcg_path: Path) -> FramesRead:
     """The first show of each cycle as a :class:`Frame`, and the left and right team names."""
     fc = FrameCollector()
     for f in read_rcg(rcg_path).frames():
@@ -459,8 +465,10 @@ def read_decisions(path: Path) -> list[Decision]:
         return [d for d in map(parse_decision, fh) if d is not None]
 
 
-def match_directory(directory: str | Path, team: str = "DelaunayFC") -> MatchResult:
-    """Samples of one match directory (one .rcg, one .rcl, TEAM-UNUM.log players logged at INFO)."""
+def match_directory(directory: str | Path, team: str = "DelaunayFC",
+                    frames_read: FramesRead | None = None) -> MatchResult:
+    """Samples of one match directory (one .rcg, one .rcl, TEAM-UNUM.log players logged at INFO);
+    ``frames_read``: read_frames of its rcg when the caller has read it already (it is read once)."""
     d = Path(directory)
     if not d.is_dir():
         raise ValueError(f"{d}: no such directory")
@@ -473,7 +481,7 @@ def match_directory(directory: str | Path, team: str = "DelaunayFC") -> MatchRes
     if not any(decisions.values()):
         raise ValueError(f"{d}: no with-ball decision lines in {team}-*.log "
                          "(run the players with --log-level INFO)")
-    frames, left, right = read_frames(rcg)
+    frames, left, right = frames_read if frames_read is not None else read_frames(rcg)
     if team not in (left, right):
         raise ValueError(f"{rcg}: team {team!r} is not in this game (left {left!r}, right {right!r})")
     sides = {n: s for n, s in ((left, "l"), (right, "r")) if n is not None}

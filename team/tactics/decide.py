@@ -247,12 +247,27 @@ def _look_ahead(snap: Snapshot, out: list[tuple[Candidate | None, Outcome]], val
             out[i] = (c, o._replace(score=o.score + o.success * better))
 
 
+def _onside(ev: Evaluator, snap: Snapshot) -> list[Reacher]:
+    """The teammates who may take a clear: all but those beyond the offside line where offside applies."""
+    line = snap.offside_line if snap.offside_line is not None else HALF_L
+    check = offside_applies(snap.play_mode)
+    return [r for r in ev.mates if not (check and r.info is not None and r.info.x > line)]
+
+
+def evaluate_candidate(snap: Snapshot, c: Candidate, intercept: InterceptFn | None = None,
+                       val: Valuation = HAND) -> Outcome:
+    """One candidate kick valued as the decision values it (no lookahead): for re-valuing a kick that was
+    made, e.g. with the true positions of a game log (team.replay.hindsight)."""
+    ev = Evaluator(snap, intercept)
+    if c.kind == "shoot":
+        return _eval_shot(ev, snap, c, val)
+    return _eval_kick(ev, snap, c, _onside(ev, snap), val)
+
+
 def _evaluate_all(snap: Snapshot, intercept: InterceptFn | None, allow_hold: bool = True, look: bool = True,
                   val: Valuation = HAND) -> list[tuple[Candidate | None, Outcome]]:
     ev = Evaluator(snap, intercept)
-    line = snap.offside_line if snap.offside_line is not None else HALF_L
-    check = offside_applies(snap.play_mode)
-    onside = [r for r in ev.mates if not (check and r.info is not None and r.info.x > line)]
+    onside = _onside(ev, snap)
     out: list[tuple[Candidate | None, Outcome]] = []
     goal_kick = snap.play_mode.startswith("goal_kick")
     for c in generate(snap):

@@ -43,8 +43,9 @@ class ReferenceReport:
         return ok / n if n else 0.0
 
 
-def _snapshot(f: R.ShowFrame, slot: int, types: dict, goalie: list[bool]) -> Snapshot:
-    """Snapshot of the player in `slot` from show f, in his team's frame (the right team is rotated)."""
+def snapshot_at(f: R.ShowFrame, slot: int, types: dict, goalie: list[bool]) -> Snapshot:
+    """Snapshot of the player in `slot` from show f, every player known exactly, in his team's frame (the
+    right team is rotated)."""
     side = "l" if slot < 11 else "r"
     k = 1.0 if side == "l" else -1.0
     fl = f.floats
@@ -132,7 +133,7 @@ def compare_with_log(rcg_path: str | Path, limit: int | None = None) -> Referenc
         if kk.theirs == "prep":
             rep.skipped_prep += 1
             continue
-        snap = _snapshot(frames[kk.k - 1], kk.slot, types, goalie)
+        snap = snapshot_at(frames[kk.k - 1], kk.slot, types, goalie)
         t0 = time.process_time()
         a = decide_with_ball(snap)
         rep.seconds += time.process_time() - t0
@@ -175,7 +176,7 @@ def calibrate(rcg_path: str | Path, opp_delays: tuple[float, ...] = (0.0, 0.5, 1
         if kk.theirs in ("prep", "shoot") or kk.next_touch is None:
             continue
         before, after = frames[kk.k - 1], frames[kk.k]
-        snap = _snapshot(before, kk.slot, types, goalie)
+        snap = snapshot_at(before, kk.slot, types, goalie)
         sign = 1.0 if kk.slot < 11 else -1.0
         vx, vy = sign * after.ball[2] / decay, sign * after.ball[3] / decay
         v0 = math.hypot(vx, vy)
@@ -259,7 +260,7 @@ def forward_chances(rcg_path: str | Path, band: tuple[float, float] = CHANCE_BAN
         if kk.theirs == "prep":
             continue
         f = frames[kk.k - 1]
-        snap = _snapshot(f, kk.slot, types, goalie)
+        snap = snapshot_at(f, kk.slot, types, goalie)
         if not band[0] <= snap.ball_x < band[1]:
             continue
         name = (f.team_l if kk.slot < 11 else f.team_r) or ("left" if kk.slot < 11 else "right")

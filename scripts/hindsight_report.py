@@ -1,0 +1,84 @@
+"""Hindsight report: our passes, through passes and clears re-valued with every player's true position.
+
+Usage: python scripts/hindsight_report.py DIR [DIR ...] [--team DelaunayFC]
+Each DIR is a match directory made with --log-dir (players at --log-level INFO). Per kind: the kicks, the
+share kept, and the mean success and Brier score of the logged estimate, of the planned kick on the true
+field and of the kick as it left the foot (team.replay.hindsight); for lost kicks, how often the opponent who
+took the ball had been in the kicker's view in the last sees before the kick. Session 29, main against
+helios (10 halves): through passes logged 0.80, on the true field 0.28, kept 0.48.
+"""
+
+from __future__ import annotations
+
+import argparse
+import logging
+import math
+import sys
+from collections.abc import Sequence
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT))
+
+from team.replay.hindsight import KINDS, SEEN_CYCLES, Hindsight, match_hindsight  # noqa: E402
+from team.replay.rcg import LogError  # noqa: E402
+
+
+def _mean_brier(ps: Sequence[float], kept: Sequence[bool]) -> str:
+    if not ps:
+        return "   -     -  "
+    m = sum(ps) / len(ps)
+    b = sum((p - k) ** 2 for p, k in zip(ps, kept, strict=True)) / len(ps)
+    return f"{m:5.2f} {b:6.3f}"
+
+
+def format_report(rows: Sequence[Hindsight]) -> str:
+    """The table: per kind, kicks rebuilt on the true field (both estimates finite) and their figures."""
+    head = (f"{'kind':8} {'n':>5} {'kept':>5} | {'logged p':>12} | {'true, planned':>13} | "
+            f"{'true, actual':>12} | lost: taker seen in the last {SEEN_CYCLES} sees")
+    sub = f"{'mean  Brier':>12}"
+    lines = [head, f"{'':8} {'':>5} {'':>5} | {sub} | {sub:>13} | {sub} |"]
+    for kind in KINDS:
+        rs = [r for r in rows if r.kind == kind and math.isfinite(r.planned) and math.isfinite(r.actual)]
+        if not rs:
+            continue
+        kept = [r.kept for r in rs]
+        lost = [r for r in rs if not r.kept and r.taker_seen is not None]
+        seen = f"{sum(r.taker_seen for r in lost)} of {len(lost)}" if lost else "-"
+        logged, planned, actual = (_mean_brier([getattr(r, a) for r in rs], kept)
+                                   for a in ("logged", "planned", "actual"))
+        lines.append(f"{kind:8} {len(rs):5d} {sum(kept) / len(rs):5.2f} | {logged:>12} | {planned:>13} | "
+                     f"{actual:>12} | {seen}")
+    skipped = sum(1 for r in rows if not (math.isfinite(r.planned) and math.isfinite(r.actual)))
+    lines.append(f"({skipped} kicks not rebuilt: no show, too slow, or the receiver not on the pitch)")
+    return "\n".join(lines)
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Parse the arguments, read every match directory, print the table; 2 on bad input."""
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("dirs", nargs="+", metavar="DIR", help="match directory made with --log-dir")
+    ap.add_argument("--team", default="DelaunayFC", help="our team name (default DelaunayFC)")
+    args = ap.parse_args(argv)
+    logging.basicConfig(level=logging.WARNING, format="%(levelname)s %(name)s: %(message)s")
+    rows: list[Hindsight] = []
+    try:
+        for i, d in enumerate(args.dirs, 1):
+            print(f"reading {i}/{len(args.dirs)}: {d}", file=sys.stderr)
+            rows.extend(match_hindsight(d, args.team))
+    except (ValueError, OSError, LogError) as exc:
+        print(f"hindsight_report: error: {exc}", file=sys.stderr)
+        return 2
+    if not rows:
+        print(f"hindsight_report: error: no matched passes, through passes or clears of {args.team} in "
+              f"{' '.join(args.dirs)}", file=sys.stderr)
+        return 2
+    try:
+        print(format_report(rows))
+    except BrokenPipeError:  # e.g. `... | head`
+        sys.stderr.close()
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
