@@ -41,7 +41,7 @@ def match_files(arg: str) -> tuple[Path, Path]:
     """(rcg, rcl) of one argument: a directory holding one of each, or an .rcg with its .rcl beside it."""
     rcg = oc.game_log_of(arg)
     if Path(arg).is_dir():
-        return rcg, oc.one_file(Path(arg), ("*.rcl", "*.rcl.gz"), ".rcl")
+        return rcg, oc.one_file(Path(arg), oc.COMMAND_LOGS, ".rcl")
     stem = rcg.name[:-7] if rcg.name.endswith(".rcg.gz") else rcg.stem
     for rcl in (rcg.with_name(stem + ".rcl"), rcg.with_name(stem + ".rcl.gz")):
         if rcl.is_file():

@@ -15,7 +15,7 @@ import sys
 from pathlib import Path
 
 from team.replay.backpass import catch_calls, needless_refusals, refusals, team_sides
-from team.replay.outcomes import game_log_of, match_files_in, one_file, player_logs
+from team.replay.outcomes import COMMAND_LOGS, game_log_of, match_files_in, one_file, player_logs
 from team.replay.rcg import LogError
 
 TEAM = "DelaunayFC"
@@ -37,7 +37,7 @@ def halves(paths: list[str]) -> list[Path]:
 def report(d: Path, team: str = TEAM) -> tuple[int, int, int, int, int]:
     """(our catches judged, our back passes, model disagreements, refusals, needless refusals)."""
     rcg = game_log_of(d)
-    rcl = one_file(d, ("*.rcl", "*.rcl.gz"), ".rcl")
+    rcl = one_file(d, COMMAND_LOGS, ".rcl")
     side = team_sides(rcg).get(team)
     if side is None:
         raise ValueError(f"{rcg}: {team} did not play in this game")

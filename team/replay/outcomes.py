@@ -375,6 +375,7 @@ def format_table(cals: Sequence[KindCalibration], scale: float) -> str:
 
 
 GAME_LOGS = ("*.rcg", "*.rcg.gz")  # the server's game logs, plain or gzipped
+COMMAND_LOGS = ("*.rcl", "*.rcl.gz")  # and its command logs
 
 
 def game_log_of(arg: str | Path) -> Path:
@@ -473,7 +474,7 @@ def match_directory(directory: str | Path, team: str = "DelaunayFC",
     if not d.is_dir():
         raise ValueError(f"{d}: no such directory")
     rcg = one_file(d, GAME_LOGS, ".rcg")
-    rcl = one_file(d, ("*.rcl", "*.rcl.gz"), ".rcl")
+    rcl = one_file(d, COMMAND_LOGS, ".rcl")
     logs = player_logs(d, team)
     if not logs:
         raise ValueError(f"{d}: no player logs {team}-UNUM.log")
