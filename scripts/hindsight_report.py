@@ -3,8 +3,9 @@
 Usage: python scripts/hindsight_report.py DIR [DIR ...] [--team DelaunayFC]
 Each DIR is a match directory made with --log-dir (players at --log-level INFO). Per kind: the kicks, the
 share kept, and the mean success and Brier score of the logged estimate, of the planned kick on the true
-field and of the kick as it left the foot (team.replay.hindsight); for lost kicks, how often the opponent who
-took the ball had been in the kicker's view in the last sees before the kick. Session 29, main against
+field and of the kick as it left the foot (team.replay.hindsight), Brier against kept; recv is how often the
+named receiver took it (the estimates are his); for lost kicks, how often the opponent who took the ball had
+been in the kicker's view in the last sees before the kick. Session 29, main against
 helios (10 halves): through passes logged 0.80, on the true field 0.28, kept 0.48.
 """
 
@@ -34,10 +35,10 @@ def _mean_brier(ps: Sequence[float], kept: Sequence[bool]) -> str:
 
 def format_report(rows: Sequence[Hindsight]) -> str:
     """The table: per kind, kicks rebuilt on the true field (both estimates finite) and their figures."""
-    head = (f"{'kind':8} {'n':>5} {'kept':>5} | {'logged p':>12} | {'true, planned':>13} | "
+    head = (f"{'kind':8} {'n':>5} {'kept':>5} {'recv':>5} | {'logged p':>12} | {'true, planned':>13} | "
             f"{'true, actual':>12} | lost: taker seen in the last {SEEN_CYCLES} sees")
     sub = f"{'mean  Brier':>12}"
-    lines = [head, f"{'':8} {'':>5} {'':>5} | {sub} | {sub:>13} | {sub} |"]
+    lines = [head, f"{'':8} {'':>5} {'':>5} {'':>5} | {sub} | {sub:>13} | {sub} |"]
     for kind in KINDS:
         rs = [r for r in rows if r.kind == kind and math.isfinite(r.planned) and math.isfinite(r.actual)]
         if not rs:
@@ -47,8 +48,9 @@ def format_report(rows: Sequence[Hindsight]) -> str:
         seen = f"{sum(r.taker_seen for r in lost)} of {len(lost)}" if lost else "-"
         logged, planned, actual = (_mean_brier([getattr(r, a) for r in rs], kept)
                                    for a in ("logged", "planned", "actual"))
-        lines.append(f"{kind:8} {len(rs):5d} {sum(kept) / len(rs):5.2f} | {logged:>12} | {planned:>13} | "
-                     f"{actual:>12} | {seen}")
+        recv = f"{sum(r.received for r in rs) / len(rs):5.2f}" if kind != "clear" else "    -"
+        lines.append(f"{kind:8} {len(rs):5d} {sum(kept) / len(rs):5.2f} {recv} | {logged:>12} | "
+                     f"{planned:>13} | {actual:>12} | {seen}")
     skipped = sum(1 for r in rows if not (math.isfinite(r.planned) and math.isfinite(r.actual)))
     lines.append(f"({skipped} kicks not rebuilt: no show, too slow, or the receiver not on the pitch)")
     return "\n".join(lines)

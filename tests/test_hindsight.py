@@ -155,11 +155,13 @@ def _reference_dir(shared_dir: Path, tmp_path: Path) -> tuple[list[oc.Command], 
 
 def test_match_hindsight_on_the_reference_half(shared_dir: Path, tmp_path: Path) -> None:
     """Decision lines written for HELIOS_A's first play_on kicks of the reference half that went to another
-    player: every one is re-valued, kept as outcomes says, with probabilities (most rebuilt); the taker's
-    sight is known for lost kicks only."""
+    player, and two the kicker touched next himself: those two are left out, every other one is re-valued,
+    kept as outcomes says, with probabilities (most rebuilt); the taker's sight is known for lost kicks
+    only."""
     contacts, shows, touches = _reference_dir(shared_dir, tmp_path)
     frames = shows.collector.frames
     lines: dict[int, list[str]] = {}
+    own_next = 0
     for c in contacts:
         after = shows.by_time.get(c.time + 1)
         if (c.team != "HELIOS_A" or not c.text.startswith("(kick") or frames.get(c.time) is None
@@ -167,21 +169,25 @@ def test_match_hindsight_on_the_reference_half(shared_dir: Path, tmp_path: Path)
                 or math.hypot(*after.ball[2:]) < 1.0):
             continue
         nxt = next((t for t in touches if t.time > c.time), None)
-        if nxt is None or (nxt.team, nxt.unum) == (c.team, c.unum):
+        if nxt is None or ((nxt.team, nxt.unum) == (c.team, c.unum) and own_next >= 2):
             continue
+        own_next += (nxt.team, nxt.unum) == (c.team, c.unum)  # two kicks he touched next himself: no passes
         recv = nxt.unum if nxt.team == "HELIOS_A" else (c.unum % 10) + 2
         lines.setdefault(c.unum, []).append(HEADER + AGENT_FMT % (
             "play_on", c.unum, 0.0, 0.0, "pass", c.text, f"pass: {recv} takes it @5.0, no opp", 0.7))
-        if sum(map(len, lines.values())) >= 16:
+        if sum(map(len, lines.values())) >= 16 and own_next >= 2:
             break
     for unum, ls in lines.items():
         (tmp_path / f"HELIOS_A-{unum}.log").write_text("\n".join(ls) + "\n")
     fc = shows.collector
     samples = oc.match_directory(tmp_path, "HELIOS_A", (fc.frames, fc.left, fc.right)).samples
+    passes = [s for s in samples if not (s.kept and s.next_unum == s.unum)]
     rows = hs.match_hindsight(tmp_path, "HELIOS_A")
-    assert len(rows) == len(samples) > 8
-    assert sorted(r.kept for r in rows) == sorted(s.kept for s in samples)
+    assert own_next == 2 and len(samples) == len(passes) + 2
+    assert len(rows) == len(passes) > 8
+    assert sorted(r.kept for r in rows) == sorted(s.kept for s in passes)
     for r in rows:
+        assert r.received == r.kept  # the lines name the teammate who touched next as the receiver
         assert r.logged == pytest.approx(0.7)
         assert all(math.isnan(p) or 0.0 <= p <= 1.0 for p in (r.planned, r.actual))
         assert (r.taker_seen is None) == r.kept

@@ -9,9 +9,11 @@ of the kick cycle with every player known exactly (team.tactics.reference.snapsh
 * ``actual``: the ball as it left the foot (the next show's velocity, kick noise included).
 
 logged - planned is what the kicker's picture of the field cost; planned - actual what the kick's noise
-cost; actual against the kept rate is the reach model's own error. For lost kicks it also says whether the
-opponent who took the ball was in the kicker's view cone (or within visible_distance) in any of the
-SEEN_CYCLES sees before the kick.
+cost; actual against how often the named receiver took the ball (``received``: the estimate is his, while
+``kept`` counts any teammate) is the reach model's own error. A kick the kicker himself touched next (the
+first kick of a multi-kick plan) is no pass and left out. For lost kicks it also says whether the opponent
+who took the ball was in the kicker's view cone (or within visible_distance) in any of the SEEN_CYCLES sees
+before the kick.
 """
 
 from __future__ import annotations
@@ -41,13 +43,15 @@ MIN_SPEED = 0.3  # m/cycle: slower "kicks" (a stop, a tap) are not passes
 @dataclass(frozen=True)
 class Hindsight:
     """One kick: its kind, the logged success, the true-field success of the planned and of the actual kick
-    (NaN when it cannot be rebuilt), kept, and for a lost kick whether the taker was seen just before."""
+    (NaN when it cannot be rebuilt), kept, received (by the named receiver), and for a lost kick whether the
+    taker was seen just before."""
 
     kind: str
     logged: float
     planned: float
     actual: float
     kept: bool
+    received: bool = False
     taker_seen: bool | None = None
 
 
@@ -116,8 +120,10 @@ class MatchShows:
         self.decay = game.param("ball_decay", 0.94)
 
     def hindsight(self, side: str, unum: int, time: int, kind: str, receiver: int, command: str,
-                  logged: float, kept: bool, taker: tuple[str, int] | None) -> Hindsight:
-        """The Hindsight of our kick `command` at cycle `time` by (side, unum)."""
+                  logged: float, kept: bool, taker: tuple[str, int] | None,
+                  received: bool = False) -> Hindsight:
+        """The Hindsight of our kick `command` at cycle `time` by (side, unum); ``taker`` (side, unum) of
+        the opponent who touched a lost kick next."""
         before, after = self.by_time.get(time), self.by_time.get(time + 1)
         planned = actual = math.nan
         seen = None
@@ -136,7 +142,7 @@ class MatchShows:
             if not kept and taker is not None and taker[1] > 0:
                 window = [self.by_time.get(t) for t in range(time - SEEN_CYCLES + 1, time + 1)]
                 seen = seen_before(window, slot, R.slot_index(*taker))
-        return Hindsight(kind, logged, planned, actual, kept, seen)
+        return Hindsight(kind, logged, planned, actual, kept, received, seen)
 
 
 def _receiver(reason: str) -> int:
@@ -159,9 +165,10 @@ def match_hindsight(directory: str | Path, team: str = "DelaunayFC",
     other = "r" if side == "l" else "l"
     out = []
     for s in res.samples:
-        if s.kind not in want:
+        if s.kind not in want or (s.kept and s.next_unum == s.unum):
             continue
-        taker = None if s.kept else (other if s.next_team != team else side, s.next_unum)
-        out.append(shows.hindsight(side, s.unum, s.time, s.kind, _receiver(s.reason), s.command, s.p, s.kept,
-                                   taker))
+        recv = _receiver(s.reason)
+        taker = None if s.kept else (other, s.next_unum)
+        out.append(shows.hindsight(side, s.unum, s.time, s.kind, recv, s.command, s.p, s.kept, taker,
+                                   s.kept and recv > 0 and s.next_unum == recv))
     return out
