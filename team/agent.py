@@ -9,7 +9,8 @@ Every cycle: classify the play mode (team.behaviors.situation), then
   the one of ours first on their dribbler's path to our goal heads him off there (team.tactics.block);
   the others take the situation's formation target (markers goal-side of dangerous opponents, capped at
   the offside line) and may tackle.
-The neck keeps the ball in view (narrow view near the ball), scanning when it is lost. With
+The neck keeps the ball in view (narrow view near the ball), scanning when it is lost; a chaser with time
+and a holder also look at the opponents they know least near the ball (the ones who cut out passes). With
 ``positioning_only`` (or env DELAUNAY_POSITIONING_ONLY=1) nobody kicks or chases: the formation test mode.
 """
 
@@ -68,7 +69,15 @@ LOOK_ROUND: Literal["round"] = "round"  # a gaze (Agent._gaze): the neck sweeps,
 # the eyes off balls still rolling in, and kick-off passes were lost; a hold has the ball under control.
 LOOK_MATES: Literal["mates"] = "mates"
 LOW_CONF = 0.9  # teammates known better than this need no look
-Gaze = Literal["round", "mates"] | tuple[float, float] | None
+# A gaze: a chaser with the ball still SCAN_FROM cycles away and seen this cycle looks once at the opponent
+# known least (below LOW_CONF) within SCAN_RADIUS of his take point, the next cycle at the ball again; a
+# holder alternates that look (round the ball) with LOOK_MATES' (team.replay.hindsight, session 29: the
+# opponent who cut out a lost pass had been in the kicker's view in the last three sees 54 times of 151,
+# the receiver having watched only the ball coming to him; with these looks 68 of 160)
+LOOK_FIELD: Literal["field"] = "field"
+SCAN_FROM = 3
+SCAN_RADIUS = 20.0
+Gaze = Literal["round", "mates", "field"] | tuple[float, float] | None
 MAX_NECK_MOMENT = 180.0
 GOALIE_X = (-52.0, -42.0)  # goalie stays in this band in front of its goal line ...
 GOALIE_Y = (-9.0, 9.0)  # ... and within the goal-area width (+ margin)
@@ -379,6 +388,7 @@ class Agent:
         self._cache_key: tuple[int, float, float] | None = None
         self._cache_target = (0.0, 0.0)
         self._cache_all: Any = None
+        self._scan_at = (0.0, 0.0)  # the chaser's take point, round which a LOOK_FIELD gaze looks
         self._scan = 0  # step of the neck's search pattern while the ball is unknown (SEARCH_NECKS)
         self._searching = 0  # cycles in a row without the ball (search)
         self._moves_pending = 0  # cycles to wait for a sent move to show up in the world model
@@ -467,7 +477,11 @@ class Agent:
             if isinstance(gaze, tuple) and math.hypot(bx - v.x, by - v.y) > WATCH_BALL_DIST:
                 want = self._watch_neck(v, body_after, want, gaze)
             elif gaze == LOOK_MATES:
-                want = self._low_conf_neck(v, body_after)
+                opp = None if self._cycle % 2 else self._least_known_neck(v, body_after, (bx, by))
+                want = self._low_conf_neck(v, body_after) if opp is None else opp
+            elif gaze == LOOK_FIELD:
+                opp = self._least_known_neck(v, body_after, self._scan_at)
+                want = want if opp is None else opp
         delta = want - v.neck
         if abs(delta) < 1.0:
             return None
@@ -485,6 +499,19 @@ class Agent:
             if abs(rel) <= NECK_MAX + half:
                 best, want = t.conf, clamp(rel, NECK_MIN, NECK_MAX)
         return self._sweep_neck() if want is None else want
+
+    def _least_known_neck(self, v: View, body_after: float, around: tuple[float, float]) -> float | None:
+        """Neck angle at the opponent known least (conf below LOW_CONF) within SCAN_RADIUS of `around` that
+        the neck can bring into view; None when there is none."""
+        half = VIEW_HALF.get(v.view_width, 30.0)
+        best, want = LOW_CONF, None
+        for o in v.opponents:
+            if o.conf >= best or math.hypot(o.x - around[0], o.y - around[1]) > SCAN_RADIUS:
+                continue
+            rel = self._seen_from_next(v, body_after, o.x, o.y)
+            if abs(rel) <= NECK_MAX + half:
+                best, want = o.conf, clamp(rel, NECK_MIN, NECK_MAX)
+        return want
 
     @staticmethod
     def _seen_from_next(v: View, body_after: float, px: float, py: float) -> float:
@@ -827,6 +854,9 @@ class Agent:
         if chaser:
             cmd = self._chase_cmd(v, ball, v.ball_vel)
             self.last_action = "chase"
+            if r.me >= SCAN_FROM and v.ball_seen_ago == 0 and not self.goalie:
+                self._scan_at = predict_ball(ball, v.ball_vel, min(r.me, 40))
+                self._gaze = LOOK_FIELD
             if cmd is not None:
                 return cmd
             return self._go_or_face(v, ball[0], ball[1], ball, "chase", sprint=True)

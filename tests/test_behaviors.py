@@ -280,6 +280,51 @@ def test_the_holder_looks_at_the_teammate_he_knows_least() -> None:
     assert a.last_action == "pass" and _neck_dir(v, cmds) < 60.0, cmds
 
 
+def test_a_chaser_with_time_looks_once_at_the_opponent_he_knows_least_near_his_take_point() -> None:
+    """A pass rolling to us, 5+ cycles away and seen this cycle: the neck turns to the opponent known least
+    within 20 m of where we take it (not to the ball), and next cycle, the ball not seen, back to the ball.
+    Opponents known well, or stale ones far from the take point, get no look."""
+    ball, vel = (-14.0, 0.0), (1.6, 0.0)  # rolls to us along +x
+    stale = PlayerInfo(4, 6.0, -12.0, 0.3)  # behind-left of a player facing the ball
+    far = PlayerInfo(5, 30.0, 25.0, 0.2)  # stale too, but 40 m from the take point
+    body = 180.0
+
+    def first(opps: tuple[PlayerInfo, ...], seen_ago: int) -> tuple[str | None, float]:
+        a = agent(9)
+        v = view(ball=ball, ball_vel=vel, body=body, opponents=opps, ball_seen_ago=seen_ago)
+        cmds = a.decide_view(v)
+        return a.last_action, _neck_dir(v, cmds)
+
+    def bearing(px: float, py: float) -> float:
+        return math.degrees(math.atan2(py, px)) % 360.0
+
+    action, head = first((stale, far), 0)
+    assert action == "chase"
+    assert abs((head - bearing(6.0, -12.0) + 180.0) % 360.0 - 180.0) < 30.0  # in the narrow view cone
+    ball_bearing = bearing(ball[0], ball[1])
+    for opps, seen_ago in (((stale, far), 1), ((PlayerInfo(4, 6.0, -12.0, 1.0), far), 0), ((far,), 0)):
+        action, head = first(opps, seen_ago)
+        assert action == "chase"
+        assert abs((head - ball_bearing + 180.0) % 360.0 - 180.0) < 10.0, (opps, seen_ago, head)
+
+
+def test_the_holder_alternates_the_opponent_and_the_teammate_he_knows_least() -> None:
+    """Holding with a stale opponent 8 m off and a stale teammate: one cycle the neck goes to the opponent,
+    the next to the teammate (session 29's hold look)."""
+    opp_stale = PlayerInfo(4, 4.0, -7.0, 0.3)
+    mate_stale = PlayerInfo(9, -5.0, 20.0, 0.3)
+    opps = (PlayerInfo(5, 8.0, 0.0, 1.0), PlayerInfo(6, 8.0, 4.0, 1.0), opp_stale)
+    a = agent(8)
+    heads = set()
+    for _ in range(2):
+        v = view(ball=(0.6, 0.0), teammates=(mate_stale,), opponents=opps)
+        cmds = a.decide_view(v)
+        assert a.last_action == "hold", cmds
+        heads.add(round(_neck_dir(v, cmds)))
+    to_opp = round(math.degrees(math.atan2(-7.0, 4.0)))
+    assert len(heads) == 2 and min(abs(h - to_opp) for h in heads) <= 1 and max(heads) > 60
+
+
 def test_a_ball_rolling_in_is_watched_not_the_teammates() -> None:
     """The ball 1.5 m away and rolling in (not yet kickable): the neck stays on it (session 20's "scan"
     looked away from such balls and lost the kick-off pass)."""
