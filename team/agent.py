@@ -73,7 +73,7 @@ LOW_CONF = 0.9  # teammates known better than this need no look
 # known least (below LOW_CONF) within SCAN_RADIUS of his take point, the next cycle at the ball again; a
 # holder alternates that look (round the ball) with LOOK_MATES' (team.replay.hindsight, session 29: the
 # opponent who cut out a lost pass had been in the kicker's view in the last three sees 54 times of 151,
-# the receiver having watched only the ball coming to him; with these looks 68 of 160)
+# the receiver having watched only the ball coming to him; with the chaser's look alone 68 of 160)
 LOOK_FIELD: Literal["field"] = "field"
 SCAN_FROM = 3
 SCAN_RADIUS = 20.0
