@@ -68,7 +68,7 @@ LOOK_ROUND: Literal["round"] = "round"  # a gaze (Agent._gaze): the neck sweeps,
 # whatever the neck does. Freeing the neck whenever the ball was within 2 m (session 20's "scan") also took
 # the eyes off balls still rolling in, and kick-off passes were lost; a hold has the ball under control.
 LOOK_MATES: Literal["mates"] = "mates"
-LOW_CONF = 0.9  # teammates known better than this need no look
+LOW_CONF = 0.9  # players known better than this need no look (LOOK_MATES, LOOK_FIELD)
 # A gaze: a chaser with the ball still SCAN_FROM cycles away and seen this cycle looks once at the opponent
 # known least (below LOW_CONF) within SCAN_RADIUS of his take point, the next cycle at the ball again; a
 # holder alternates that look (round the ball) with LOOK_MATES' (team.replay.hindsight, session 29: the
