@@ -158,7 +158,7 @@ def match_hindsight(directory: str | Path, team: str = "DelaunayFC",
     want = set(kinds)
     if not d.is_dir():
         raise ValueError(f"{d}: no such directory")
-    shows = MatchShows(oc.one_file(d, oc.GAME_LOGS, ".rcg"))
+    shows = MatchShows(oc.game_log_of(d))
     fc = shows.collector
     res = oc.match_directory(d, team, (fc.frames, fc.left, fc.right))
     side = "l" if fc.left == team else "r"
