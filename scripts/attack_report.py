@@ -18,7 +18,6 @@ from x = 0..26 (how many went forward, how many back) and where its players ahea
 
 from __future__ import annotations
 
-import argparse
 import logging
 import sys
 from dataclasses import dataclass, field, fields
@@ -32,7 +31,7 @@ from team.replay import forward as fw  # noqa: E402
 from team.replay import outcomes as oc  # noqa: E402
 from team.replay import possession as ps  # noqa: E402
 from team.replay import restarts as rs  # noqa: E402
-from team.replay.rcg import LogError  # noqa: E402
+from team.replay.report_cli import reading, report_parser, run_report  # noqa: E402
 
 log = logging.getLogger("attack_report")
 
@@ -178,35 +177,29 @@ def table(title: str, cs: list[ps.Chain], halves: int) -> str:
 
 def main(argv: list[str] | None = None) -> int:
     """Parse the arguments, read every match, print both sides' tables; 2 on bad input."""
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("matches", nargs="+", metavar="DIR_OR_RCG", help="match directory or .rcg file")
-    ap.add_argument("--team", default="DelaunayFC", help="our team name (default DelaunayFC)")
-    args = ap.parse_args(argv)
-    logging.basicConfig(level=logging.WARNING, format="%(levelname)s %(name)s: %(message)s")
-    pooled = Report()
-    try:
-        for i, m in enumerate(args.matches, 1):
-            print(f"reading {i}/{len(args.matches)}: {m}", file=sys.stderr)
+    args = report_parser(__doc__, inputs="matches").parse_args(argv)
+
+    def body() -> None:
+        pooled = Report()
+        for m in reading(args.matches):
             pooled.add(read_match(*match_files(m), args.team))
-    except (ValueError, OSError, LogError) as exc:
-        print(f"attack_report: error: {exc}", file=sys.stderr)
-        return 2
-    n = len(args.matches)
-    print(f"{n} match{'es' if n != 1 else ''}")
-    print(table(args.team, pooled.ours, n))
-    print(table("opponents", pooled.theirs, n))
-    print(depth_table(args.team, pooled.depth))
-    print(support_line(args.team, pooled.our_support))
-    print(support_line("opponents", pooled.their_support))
-    print(restart_table(args.team, pooled.our_restarts))
-    print(restart_table("opponents", pooled.their_restarts))
-    print(decision_table(args.team, pooled.decisions, n))
-    for title, stats in ((args.team, pooled.our_forward), ("opponents", pooled.their_forward)):
-        total = fw.ForwardStats()
-        for st in stats:
-            total.add(st)
-        print(fw.format_forward(title, total, n))
-    return 0
+        n = len(args.matches)
+        print(f"{n} match{'es' if n != 1 else ''}")
+        print(table(args.team, pooled.ours, n))
+        print(table("opponents", pooled.theirs, n))
+        print(depth_table(args.team, pooled.depth))
+        print(support_line(args.team, pooled.our_support))
+        print(support_line("opponents", pooled.their_support))
+        print(restart_table(args.team, pooled.our_restarts))
+        print(restart_table("opponents", pooled.their_restarts))
+        print(decision_table(args.team, pooled.decisions, n))
+        for title, stats in ((args.team, pooled.our_forward), ("opponents", pooled.their_forward)):
+            total = fw.ForwardStats()
+            for st in stats:
+                total.add(st)
+            print(fw.format_forward(title, total, n))
+
+    return run_report("attack_report", body)
 
 
 if __name__ == "__main__":

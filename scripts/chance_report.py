@@ -10,7 +10,6 @@ p >= 0.5, 26 % of helios' against us: the forward passes we do not play were mos
 
 from __future__ import annotations
 
-import argparse
 import sys
 from pathlib import Path
 
@@ -18,7 +17,7 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
 from team.replay import outcomes as oc  # noqa: E402
-from team.replay.rcg import LogError  # noqa: E402
+from team.replay.report_cli import ReportError, reading, report_parser, run_report  # noqa: E402
 from team.tactics.reference import CHANCE_BAND, FORWARD_AHEAD, forward_chances  # noqa: E402
 
 LEVELS = (0.5, 0.7, 0.9)
@@ -38,29 +37,25 @@ def format_chances(pooled: dict[str, list[float]], matches: int, ahead: float) -
 
 def main(argv: list[str] | None = None) -> int:
     """Parse the arguments, read every match, print the shares; 2 on bad input."""
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("matches", nargs="+", metavar="DIR_OR_RCG", help="match directory or .rcg file")
+    ap = report_parser(__doc__, inputs="matches", team=False)
     ap.add_argument("--ahead", type=float, default=FORWARD_AHEAD,
                     help=f"m up the pitch a pass must be taken (default {FORWARD_AHEAD:g})")
     ap.add_argument("--band", type=float, nargs=2, default=CHANCE_BAND, metavar=("LO", "HI"),
                     help="ball x of the kicks, the kicker's frame "
                          f"(default {CHANCE_BAND[0]:g} {CHANCE_BAND[1]:g})")
     args = ap.parse_args(argv)
-    if args.band[0] >= args.band[1] or args.ahead < 0.0:
-        print(f"chance_report: error: --band {args.band[0]:g} {args.band[1]:g} must rise and --ahead "
-              f"{args.ahead:g} be >= 0", file=sys.stderr)
-        return 2
-    pooled: dict[str, list[float]] = {}
-    try:
-        for i, m in enumerate(args.matches, 1):
-            print(f"reading {i}/{len(args.matches)}: {m}", file=sys.stderr)
+
+    def body() -> None:
+        if args.band[0] >= args.band[1] or args.ahead < 0.0:
+            raise ReportError(f"--band {args.band[0]:g} {args.band[1]:g} must rise and --ahead "
+                              f"{args.ahead:g} be >= 0")
+        pooled: dict[str, list[float]] = {}
+        for m in reading(args.matches):
             for name, ps in forward_chances(oc.game_log_of(m), tuple(args.band), args.ahead).items():
                 pooled.setdefault(name, []).extend(ps)
-    except (ValueError, OSError, LogError) as exc:
-        print(f"chance_report: error: {exc}", file=sys.stderr)
-        return 2
-    print(format_chances(pooled, len(args.matches), args.ahead))
-    return 0
+        print(format_chances(pooled, len(args.matches), args.ahead))
+
+    return run_report("chance_report", body)
 
 
 if __name__ == "__main__":

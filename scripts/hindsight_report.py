@@ -11,8 +11,6 @@ helios (10 halves): through passes logged 0.80, on the true field 0.28, kept 0.4
 
 from __future__ import annotations
 
-import argparse
-import logging
 import math
 import sys
 from collections.abc import Sequence
@@ -22,7 +20,7 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
 from team.replay.hindsight import KINDS, SEEN_CYCLES, Hindsight, match_hindsight  # noqa: E402
-from team.replay.rcg import LogError  # noqa: E402
+from team.replay.report_cli import ReportError, reading, report_parser, run_report  # noqa: E402
 
 
 def _mean_brier(ps: Sequence[float], kept: Sequence[bool]) -> str:
@@ -58,28 +56,18 @@ def format_report(rows: Sequence[Hindsight]) -> str:
 
 def main(argv: list[str] | None = None) -> int:
     """Parse the arguments, read every match directory, print the table; 2 on bad input."""
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("dirs", nargs="+", metavar="DIR", help="match directory made with --log-dir")
-    ap.add_argument("--team", default="DelaunayFC", help="our team name (default DelaunayFC)")
-    args = ap.parse_args(argv)
-    logging.basicConfig(level=logging.WARNING, format="%(levelname)s %(name)s: %(message)s")
-    rows: list[Hindsight] = []
-    try:
-        for i, d in enumerate(args.dirs, 1):
-            print(f"reading {i}/{len(args.dirs)}: {d}", file=sys.stderr)
+    args = report_parser(__doc__).parse_args(argv)
+
+    def body() -> None:
+        rows: list[Hindsight] = []
+        for d in reading(args.dirs):
             rows.extend(match_hindsight(d, args.team))
-    except (ValueError, OSError, LogError) as exc:
-        print(f"hindsight_report: error: {exc}", file=sys.stderr)
-        return 2
-    if not rows:
-        print(f"hindsight_report: error: no matched passes, through passes or clears of {args.team} in "
-              f"{' '.join(args.dirs)}", file=sys.stderr)
-        return 2
-    try:
+        if not rows:
+            raise ReportError(f"no matched passes, through passes or clears of {args.team} in "
+                              f"{' '.join(args.dirs)}")
         print(format_report(rows))
-    except BrokenPipeError:  # e.g. `... | head`
-        sys.stderr.close()
-    return 0
+
+    return run_report("hindsight_report", body)
 
 
 if __name__ == "__main__":
