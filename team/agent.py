@@ -111,8 +111,9 @@ MAX_TOLERANCE = 2.5  # m: arrive radius far from the ball (no dithering around a
 TOLERANCE_DIST = 12.0  # m of ball distance per extra metre of arrive radius (formation moves)
 URGENT_GAP = 2.5  # m: near the ball, a formation move farther than this is a run (full power)
 KICK_PRED_CYCLES = 10  # cycles our own kick's prediction replaces an unseen ball
-# a field player leaves a ball our goalie may catch to him at most this many cycles in a row (the goalie's
-# picture of who kicked last may differ from his: then nobody would play it)
+# a field player leaves a ball our goalie may catch to him (or one at his feet to a nearer teammate,
+# with_ball.leave_to_mate) at most this many cycles in a row (the other's picture may differ from his: then
+# nobody would play it)
 LEAVE_MAX = 2
 CALL_CYCLES = 20  # cycles a pass announced to us keeps us chasing it
 HOLD_MAX = 3  # after this many holds in a row the ball must be played (holding on gives pressers time)
@@ -417,6 +418,7 @@ class Agent:
         self._tackle_time = -10  # game time of our last tackle (announced next cycle if it moved the ball)
         self._own_kick_time = -10  # game time of our last kick (the back-pass state)
         self._left_to_goalie = 0  # cycles in a row this field player has left the ball to our goalie
+        self._left_to_mate = 0  # cycles in a row this player has left the ball at his feet to a teammate
         self._block: tuple[int, tuple[float, float]] | None = None  # (cycle, point) of the current block
         self._cycle = 0
         self.last_action = ""  # short tag of the last decision (logs and tests)
@@ -819,8 +821,18 @@ class Agent:
                 return self._turn_to(v, ball[0], ball[1])[0]
             self._left_to_goalie = 0
             self._held_ours = True
+            mate = 0 if mid_plan or self._left_to_mate >= LEAVE_MAX else wb.leave_to_mate(
+                v.x, v.y, ball, self.unum, v.teammates, v.opponents, kickable)
+            if mate:
+                self._left_to_mate += 1
+                self.last_action = "leave_to_mate"
+                log.info("%s %s at (%.1f, %.1f) cycle %d: ball left to %d", mode, self.unum, v.x, v.y, v.time,
+                         mate)
+                return self._turn_to(v, ball[0], ball[1])[0]
+            self._left_to_mate = 0
             return self._with_ball(v, ball, mode, single=False)
         self._left_to_goalie = 0
+        self._left_to_mate = 0
         # field players race among themselves: the goalie only leaves his line for balls in his area
         mates = v.teammates if self.goalie else tuple(t for t in v.teammates if not t.goalie)
         mm = self._type_models.lookup(v.types, v.mate_types) if v.types and v.mate_types else None

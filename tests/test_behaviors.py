@@ -1468,3 +1468,47 @@ def test_the_agent_weighs_its_kicks_with_its_valuation() -> None:
     other = Agent(forms, unum=11, positioning_only=False, valuation=val)
     cmds = other.decide_view(v)
     assert val.calls > 0 and other.last_action not in ("shoot", None), (other.last_action, cmds)
+
+
+# ---- two of ours at the ball ------------------------------------------------------------------------------
+
+
+def test_leave_to_mate_by_hand() -> None:
+    """The nearer of two players who can both kick the ball plays it; within TIE_MARGIN the lower number;
+    an unnamed player counts as the teammate whose track is beside him unless a named opponent's is too."""
+    from team.behaviors import with_ball as wb
+
+    ball = (0.0, 0.0)
+    near = mate(7, 0.5, 0.0)  # 0.5 m from the ball; we stand 0.8 m from it
+    assert wb.leave_to_mate(-0.8, 0.0, ball, 9, [near], [], KICKABLE) == 7
+    assert wb.leave_to_mate(-0.3, 0.0, ball, 9, [near], [], KICKABLE) == 0  # we are nearer
+    assert wb.leave_to_mate(-0.55, 0.0, ball, 9, [near], [], KICKABLE) == 7  # a tie: 7 < 9
+    assert wb.leave_to_mate(-0.55, 0.0, ball, 6, [near], [], KICKABLE) == 0  # a tie: 6 < 7
+    far = mate(7, 1.3, 0.0)  # beyond the kickable area (1.085 m): he cannot play it
+    assert wb.leave_to_mate(-1.0, 0.0, ball, 9, [far], [], KICKABLE) == 0
+    stale = PlayerInfo(7, 0.5, 0.0, 0.6)
+    assert wb.leave_to_mate(-0.8, 0.0, ball, 9, [stale], [], KICKABLE) == 0  # not seen this or last cycle
+    unnamed = PlayerInfo(0, 0.4, 0.3, 1.0)
+    assert wb.leave_to_mate(-0.8, 0.0, ball, 9, [stale], [unnamed], KICKABLE) == 7  # his track is 0.3 m off
+    rival = PlayerInfo(4, 1.0, 0.6, 1.0)
+    assert wb.leave_to_mate(-0.8, 0.0, ball, 9, [stale], [unnamed, rival], KICKABLE) == 0
+    assert wb.leave_to_mate(-0.8, 0.0, ball, 9, [], [unnamed], KICKABLE) == 0  # nobody of ours beside him
+
+
+def test_of_two_at_the_ball_only_the_nearer_kicks() -> None:
+    """Two of ours who see each other at the ball (both within the kickable area): the nearer one sends a
+    kick, the other sends none for LEAVE_MAX cycles and then plays it (the other may see it otherwise)."""
+    from team.agent import LEAVE_MAX
+
+    ball = (10.0, 5.0)
+    opps = (PlayerInfo(3, 20.0, 5.0),)
+    a, b = agent(7), agent(9)
+    va = view(x=9.5, y=5.0, ball=ball, teammates=(mate(9, 9.2, 5.3),), opponents=opps, time=200)
+    vb = view(x=9.2, y=5.3, ball=ball, teammates=(mate(7, 9.5, 5.0),), opponents=opps, time=200)
+    assert cmd_of(a.decide_view(va))[0] == "kick", a.last_action
+    kinds = []
+    for t in range(LEAVE_MAX + 1):
+        name, _ = cmd_of(b.decide_view(vb._replace(time=200 + t)))
+        kinds.append((name, b.last_action))
+    assert all(n != "kick" and k == "leave_to_mate" for n, k in kinds[:LEAVE_MAX]), kinds
+    assert kinds[LEAVE_MAX][1] != "leave_to_mate", kinds

@@ -25,6 +25,14 @@ THEIR_GOAL = (52.5, 0.0)
 # each cycle, 53 % of two-kick shots took three kicks, 40 % with 0.3, and the ball covered 20 m 4.5 % sooner
 # with the same sideways miss (scripts/bench_kick_noise.py, 2000 cases).
 SHOT_TOLERANCE = 0.3
+# Two of ours at the ball: the nearer plays it (within TIE_MARGIN m the lower number), the other leaves it.
+# Both kicked in the same cycle 3.3 times a half (the server adds the kicks; helios halves, session 29).
+TIE_MARGIN = 0.1
+MATE_CONF = 0.9  # a named teammate counts only when seen this well (this or the last cycle)
+# A player the server shows without a name (behind us, within 3 m) is taken for the teammate whose track
+# lies within MATCH_DIST of him, unless a named opponent does too.
+MATCH_DIST = 1.5
+MATCH_CONF = 0.5
 
 
 def snapshot(x: float, y: float, vx: float, vy: float, body: float, ball: tuple[float, float],
@@ -49,6 +57,32 @@ def snapshot(x: float, y: float, vx: float, vy: float, body: float, ball: tuple[
     return Snapshot(x=x, y=y, vx=vx, vy=vy, body=body, ball_x=ball[0], ball_y=ball[1], ball_vx=ball_vel[0],
                     ball_vy=ball_vel[1], teammates=tuple(mates), opponents=tuple(opps), play_mode=play_mode,
                     unum=unum, ptype=own, types=tmap, goalie=goalie)
+
+
+def leave_to_mate(x: float, y: float, ball: tuple[float, float], unum: int, mates: Sequence[Any],
+                  opps: Sequence[Any], kickable: float) -> int:
+    """The number of the teammate who should play the ball at our feet instead of us (0: we play it): one
+    who can kick it too and is nearer it (a tie: the lower number). Unnamed players in ``opps`` (unum 0)
+    count as the teammate whose track lies within MATCH_DIST of them, unless a named opponent's does."""
+    mine = math.hypot(ball[0] - x, ball[1] - y)
+    others = [(t.unum, t.x, t.y) for t in mates if t.unum > 0 and t.conf >= MATE_CONF]
+    for o in opps:
+        if o.unum != 0 or math.hypot(ball[0] - o.x, ball[1] - o.y) > kickable:
+            continue
+        near = [t for t in mates if t.unum > 0 and t.conf >= MATCH_CONF
+                and math.hypot(t.x - o.x, t.y - o.y) <= MATCH_DIST]
+        rival = any(q.unum > 0 and q.conf >= MATCH_CONF and math.hypot(q.x - o.x, q.y - o.y) <= MATCH_DIST
+                    for q in opps)
+        if near and not rival:
+            others.append((min(near, key=lambda t: math.hypot(t.x - o.x, t.y - o.y)).unum, o.x, o.y))
+    best, best_d = 0, math.inf
+    for n, tx, ty in others:
+        d = math.hypot(ball[0] - tx, ball[1] - ty)
+        if d > kickable or n == unum:
+            continue
+        if (d < mine - TIE_MARGIN or (d <= mine + TIE_MARGIN and n < unum)) and d < best_d:
+            best, best_d = n, d
+    return best
 
 
 def pass_targets(mates: Sequence[Any]) -> tuple[Any, ...]:
