@@ -134,7 +134,8 @@ def self_reacher(snap: Snapshot, direction: float) -> Reacher:
 class Evaluator:
     """Reach checks for one snapshot: opponent and teammate reachers prepared once; optional InterceptFn."""
 
-    __slots__ = ("center", "decay", "intercept", "mates", "opps", "scale", "shot_opps")
+    __slots__ = ("center", "decay", "intercept", "mates", "opps", "scale", "shot_center", "shot_opps",
+                 "shot_scale")
 
     def __init__(self, snap: Snapshot, intercept: InterceptFn | None = None,
                  opp_delay: float = OPP_DELAY) -> None:
@@ -143,6 +144,9 @@ class Evaluator:
         # a reach model may carry its own margin calibration (margin_center / margin_scale attributes)
         self.center = float(getattr(intercept, "margin_center", MARGIN_CENTER))
         self.scale = float(getattr(intercept, "margin_scale", MARGIN_SCALE))
+        # ... and one for shots (the goalie against the ball's time to the line); default: the same
+        self.shot_center = float(getattr(intercept, "shot_margin_center", self.center))
+        self.shot_scale = float(getattr(intercept, "shot_margin_scale", self.scale))
         self.opps = [make_reacher(o, snap.params_of(o.ptype), True, opp_delay) for o in snap.opponents]
         # shots always face a goalie: when none is known (not seen, or seen too far away to be named), one
         # is assumed in front of the goal mouth (a shooter took 'nobody can block' for p = 1 from 28 m)
@@ -220,6 +224,10 @@ class Evaluator:
     def success(self, margin: float) -> float:
         """success_from_margin with this reach model's calibration."""
         return success_from_margin(margin, self.center, self.scale)
+
+    def shot_success(self, margin: float) -> float:
+        """P(no opponent stops a shot) from the cycles the ball beats the first of them to the line by."""
+        return success_from_margin(margin, self.shot_center, self.shot_scale)
 
     def ball_at(self, bx: float, by: float, ux: float, uy: float, v0: float, t: float) -> tuple[float, float]:
         """Ball position t cycles after the kick."""

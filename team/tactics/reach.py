@@ -12,6 +12,7 @@ from __future__ import annotations
 
 from team.skills import intercept as ic
 from team.tactics.evaluate import (
+    ASSUMED_GOALIE,
     GOALIE_CATCH_RADIUS,
     UNCERTAIN_RADIUS,
     InterceptFn,
@@ -26,6 +27,11 @@ SKILL_MARGIN_CENTER, SKILL_MARGIN_SCALE = -0.6, 1.0
 # against helios-base our passes chosen with it were intercepted more often than completed (34 of 63, 36 of
 # 70 in two halves). Our decisions demand this many cycles more for the same success probability.
 RISK_MARGIN = 1.5
+# Shots have their own logistic (the goalie's reach time minus the ball's time to the goal line), fitted to
+# the on-target shots of 8 helios-vs-helios halves (and 30 of helios against us: the same Brier score within
+# 0.01). The pass calibration with the risk margin (0.9, 1.0) rated shots the goalie reaches 2 cycles early
+# at 0.05; 6 of 11 such helios shots went in, and ours were hardly ever taken (1 shot in 10 halves).
+SHOT_MARGIN_CENTER, SHOT_MARGIN_SCALE = -1.0, 3.0
 
 
 def skill_intercept(snap: Snapshot) -> InterceptFn:
@@ -43,7 +49,7 @@ def skill_intercept(snap: Snapshot) -> InterceptFn:
         return mm
 
     def fn(p: PlayerInfo, bx: float, by: float, bvx: float, bvy: float, horizon: int) -> int | None:
-        if id(p) in opp_ids:
+        if id(p) in opp_ids or p.unum == ASSUMED_GOALIE:  # (the goalie assumed for shots is none of them)
             margin = ic.OPPONENT_MARGIN + (1.0 - min(max(p.conf, 0.0), 1.0)) * UNCERTAIN_RADIUS
             if p.goalie and in_their_area(p.x, p.y):
                 margin = max(margin, GOALIE_CATCH_RADIUS + ic.OPPONENT_MARGIN - kickable)
@@ -62,4 +68,6 @@ def skill_intercept(snap: Snapshot) -> InterceptFn:
 
     fn.margin_center = SKILL_MARGIN_CENTER + RISK_MARGIN  # type: ignore[attr-defined]
     fn.margin_scale = SKILL_MARGIN_SCALE  # type: ignore[attr-defined]
+    fn.shot_margin_center = SHOT_MARGIN_CENTER  # type: ignore[attr-defined]
+    fn.shot_margin_scale = SHOT_MARGIN_SCALE  # type: ignore[attr-defined]
     return fn

@@ -44,7 +44,7 @@ def shot_success(ev: Evaluator, bx: float, by: float, gy: float, v0: float,
     if ux < MIN_APPROACH:
         return 0.0, horizon, 0
     t_opp, who = ev.first_of(ev.shot_opps, bx, by, ux, uy, v0, horizon)
-    p_free = 1.0 if t_opp >= NEVER else ev.success(t_opp - delay - t_line)
+    p_free = 1.0 if t_opp >= NEVER else ev.shot_success(t_opp - delay - t_line)
     return p_free * on_target_probability(gy, dist, ux), horizon, (0 if t_opp >= NEVER else who)
 
 
