@@ -27,10 +27,10 @@ SKILL_MARGIN_CENTER, SKILL_MARGIN_SCALE = -0.6, 1.0
 # against helios-base our passes chosen with it were intercepted more often than completed (34 of 63, 36 of
 # 70 in two halves). Our decisions demand this many cycles more for the same success probability.
 RISK_MARGIN = 1.5
-# Shots have their own logistic (the goalie's reach time minus the ball's time to the goal line), fitted to
-# the on-target shots of 8 helios-vs-helios halves (and 30 of helios against us: the same Brier score within
-# 0.01). The pass calibration with the risk margin (0.9, 1.0) rated shots the goalie reaches 2 cycles early
-# at 0.05; 6 of 11 such helios shots went in, and ours were hardly ever taken (1 shot in 10 halves).
+# Shots have their own logistic (the first opponent's reach time minus the ball's time to the goal line),
+# fitted on the on-target shots of 8 helios-vs-helios halves (scripts/calibrate_shots.py; left on the cautious
+# side of the best fit). With the pass logistic above, risk margin included, shots were worth 0.06 on
+# average where 7 of 17 helios shots went in (margins -6..0), and ours were hardly ever taken (0.1 a half).
 SHOT_MARGIN_CENTER, SHOT_MARGIN_SCALE = -1.0, 3.0
 
 
