@@ -26,7 +26,8 @@ THEIR_GOAL = (52.5, 0.0)
 # with the same sideways miss (scripts/bench_kick_noise.py, 2000 cases).
 SHOT_TOLERANCE = 0.3
 # Two of ours at the ball: the nearer plays it (within TIE_MARGIN m the lower number), the other leaves it.
-# Both kicked in the same cycle 3.3 times a half (the server adds the kicks; helios halves, session 29).
+# Both kicked in the same cycle 4.7 times a half (the server adds the kicks; 10 helios halves, session 29),
+# 0.6 with this rule (session 30).
 TIE_MARGIN = 0.1
 MATE_CONF = 0.9  # a named teammate counts only when seen this well (this or the last cycle)
 # A player the server shows without a name (behind us, within 3 m) is taken for the teammate whose track
