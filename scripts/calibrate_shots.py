@@ -4,8 +4,8 @@ Usage: python scripts/calibrate_shots.py DIR_OR_RCG [...] [--model skill|builtin
 Per team: on-target shots and goals by margin (first opponent's reach time minus the ball's time to the goal
 line, every player at his true position; team.replay.shots), the current shot logistic's mean p in each
 bin, and the Brier score of the shot logistic, the pass logistic and the best fit. Session 30 on 8
-helios-vs-helios halves: the shot logistic in use before (the pass one, center 0.9, scale 1.0) rated shots
-at 0.46 on average, 0.66 of them went in.
+helios-vs-helios halves (46 on-target shots): the logistic in use before (the pass one, center 0.9, scale
+1.0) rated them at 0.46 on average, the shot logistic now at 0.61; 0.63 of them went in.
 """
 
 from __future__ import annotations

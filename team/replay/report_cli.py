@@ -21,7 +21,7 @@ class ReportError(ValueError):
 def report_parser(doc: str | None, inputs: str = "dirs", team: bool = True) -> argparse.ArgumentParser:
     """A parser described by the docstring's first line, with the positional inputs ("dirs": match
     directories made with --log-dir; "matches": a match directory or an .rcg file) and --team."""
-    ap = argparse.ArgumentParser(description=(doc or "").splitlines()[0] if doc else None)
+    ap = argparse.ArgumentParser(description=doc.splitlines()[0] if doc else None)
     if inputs == "dirs":
         ap.add_argument("dirs", nargs="+", metavar="DIR", help="match directory made with --log-dir")
     else:

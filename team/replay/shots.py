@@ -45,7 +45,8 @@ ReachModel = Callable[[Snapshot], "InterceptFn | None"]
 
 def shot_margin(snap: Snapshot, vx: float, vy: float, intercept: InterceptFn | None) -> tuple[float, float]:
     """(margin, distance to the line) of a ball kicked from the snapshot's ball at first velocity (vx, vy)
-    (team frame): the first opponent's reach time minus the ball's time to x = 52.5; FREE_MARGIN if none."""
+    (team frame, vx > 0): the first opponent's reach time minus the ball's time to x = 52.5; FREE_MARGIN if
+    nobody reaches it, -FREE_MARGIN if it stops short of the line."""
     bx, by = snap.ball_x, snap.ball_y
     v0 = math.hypot(vx, vy)
     gy = by + vy / vx * (52.5 - bx)
