@@ -17,9 +17,10 @@ from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
-from team.tactics.evaluate import NEVER, Evaluator, InterceptFn, cycles_to_travel, success_from_margin
+from team.tactics.evaluate import HALF_L, NEVER, Evaluator, InterceptFn, success_from_margin
 from team.tactics.reach import skill_intercept
 from team.tactics.reference import logged_kicks, snapshot_at
+from team.tactics.shoot import line_race
 from team.tactics.snapshot import Snapshot
 
 GOAL_WITHIN = 60  # cycles after the kick in which a goal of the kicker's side counts as the shot's
@@ -45,18 +46,14 @@ ReachModel = Callable[[Snapshot], "InterceptFn | None"]
 
 def shot_margin(snap: Snapshot, vx: float, vy: float, intercept: InterceptFn | None) -> tuple[float, float]:
     """(margin, distance to the line) of a ball kicked from the snapshot's ball at first velocity (vx, vy)
-    (team frame, vx > 0): the first opponent's reach time minus the ball's time to x = 52.5; FREE_MARGIN if
-    nobody reaches it, -FREE_MARGIN if it stops short of the line."""
+    (team frame, vx > 0): the shot model's race (team.tactics.shoot.line_race), first opponent's reach time
+    minus the ball's time to x = 52.5; FREE_MARGIN if nobody reaches it, -FREE_MARGIN if it stops short."""
     bx, by = snap.ball_x, snap.ball_y
-    v0 = math.hypot(vx, vy)
-    gy = by + vy / vx * (52.5 - bx)
-    dist = math.hypot(52.5 - bx, gy - by)
-    t_line = cycles_to_travel(dist, v0, snap.me_params.ball_decay)
+    gy = by + vy / vx * (HALF_L - bx)
+    t_line, t_opp, _ = line_race(Evaluator(snap, intercept), bx, by, gy, math.hypot(vx, vy))
+    dist = math.hypot(HALF_L - bx, gy - by)
     if math.isinf(t_line):
         return -FREE_MARGIN, dist
-    ev = Evaluator(snap, intercept)
-    t_opp, _ = ev.first_of(ev.shot_opps, bx, by, (52.5 - bx) / dist, (gy - by) / dist, v0,
-                           max(1, math.ceil(t_line)))
     return (FREE_MARGIN if t_opp >= NEVER else t_opp - t_line), dist
 
 

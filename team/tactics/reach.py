@@ -12,7 +12,6 @@ from __future__ import annotations
 
 from team.skills import intercept as ic
 from team.tactics.evaluate import (
-    ASSUMED_GOALIE,
     GOALIE_CATCH_RADIUS,
     UNCERTAIN_RADIUS,
     InterceptFn,
@@ -41,6 +40,7 @@ def skill_intercept(snap: Snapshot) -> InterceptFn:
     models: dict[int, ic.MoveModel] = {}
     decay = snap.me_params.ball_decay
     kickable = snap.params_of(-1).kickable_area
+    own = snap.unum
 
     def model(ptype: int) -> ic.MoveModel:
         mm = models.get(ptype)
@@ -49,14 +49,14 @@ def skill_intercept(snap: Snapshot) -> InterceptFn:
         return mm
 
     def fn(p: PlayerInfo, bx: float, by: float, bvx: float, bvy: float, horizon: int) -> int | None:
-        if id(p) in opp_ids or p.unum == ASSUMED_GOALIE:  # (the goalie assumed for shots is none of them)
+        if id(p) in mate_ids:
+            margin = 0.0
+        elif id(p) not in opp_ids and p.unum == own:  # ourselves (dribble)
+            margin = ic.SELF_MARGIN
+        else:  # an opponent: one of the snapshot's, or one the evaluation adds (the goalie assumed for shots)
             margin = ic.OPPONENT_MARGIN + (1.0 - min(max(p.conf, 0.0), 1.0)) * UNCERTAIN_RADIUS
             if p.goalie and in_their_area(p.x, p.y):
                 margin = max(margin, GOALIE_CATCH_RADIUS + ic.OPPONENT_MARGIN - kickable)
-        elif id(p) in mate_ids:
-            margin = 0.0
-        else:  # ourselves (dribble)
-            margin = ic.SELF_MARGIN
         mm = model(p.ptype)
         q = mm.decay
         n = ic.intercept_cycle((bx + bvx, by + bvy), (bvx * decay, bvy * decay), (p.x + p.vx, p.y + p.vy),

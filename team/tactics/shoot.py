@@ -27,25 +27,38 @@ def on_target_probability(gy: float, dist: float, approach: float = 1.0) -> floa
     return max(0.0, 0.5 * (math.erf(hi) - math.erf(lo)))
 
 
+def line_race(ev: Evaluator, bx: float, by: float, gy: float, v0: float) -> tuple[float, float, int]:
+    """(the ball's time to the line, the first opponent's reach time, his unum) for a kick at first speed v0
+    from (bx, by) at (52.5, gy) (bx < 52.5, v0 > 0): the shot model's race, which the shot logistic turns
+    into P(no opponent stops it); (inf, NEVER, 0) when the ball stops short, (t, NEVER, 0) when nobody
+    reaches it in time."""
+    dx, dy = HALF_L - bx, gy - by
+    dist = math.hypot(dx, dy)
+    t_line = cycles_to_travel(dist, v0, ev.decay)
+    if math.isinf(t_line):
+        return t_line, NEVER, 0
+    t_opp, who = ev.first_of(ev.shot_opps, bx, by, dx / dist, dy / dist, v0, max(1, math.ceil(t_line)))
+    return t_line, t_opp, (0 if t_opp >= NEVER else who)
+
+
 def shot_success(ev: Evaluator, bx: float, by: float, gy: float, v0: float,
                  delay: float = 0.0) -> tuple[float, int, int]:
     """(P(goal), cycles to the line, first blocking opponent unum or 0) for a kick at first speed v0 from
     (bx, by) aimed at (52.5, gy); the ball leaves `delay` cycles late (a multi-kick shot), which the
     opponents gain."""
     dx, dy = HALF_L - bx, gy - by
-    dist = math.hypot(dx, dy)
     if dx <= 0.0 or v0 <= 0.0:
         return 0.0, NEVER, 0
-    t_line = cycles_to_travel(dist, v0, ev.decay)
+    dist = math.hypot(dx, dy)
+    ux = dx / dist
+    if ux < MIN_APPROACH:  # (no race run: a shot along the line cannot go in)
+        t_line = cycles_to_travel(dist, v0, ev.decay)
+        return 0.0, (NEVER if math.isinf(t_line) else max(1, math.ceil(t_line))), 0
+    t_line, t_opp, who = line_race(ev, bx, by, gy, v0)
     if math.isinf(t_line):
         return 0.0, NEVER, 0
-    horizon = max(1, math.ceil(t_line))
-    ux, uy = dx / dist, dy / dist
-    if ux < MIN_APPROACH:
-        return 0.0, horizon, 0
-    t_opp, who = ev.first_of(ev.shot_opps, bx, by, ux, uy, v0, horizon)
     p_free = 1.0 if t_opp >= NEVER else ev.shot_success(t_opp - delay - t_line)
-    return p_free * on_target_probability(gy, dist, ux), horizon, (0 if t_opp >= NEVER else who)
+    return p_free * on_target_probability(gy, dist, ux), max(1, math.ceil(t_line)), who
 
 
 def best_shot(snap: Snapshot, intercept: InterceptFn | None = None,
