@@ -10,15 +10,14 @@ logged at INFO for the refusals) or one half's directory.
 
 from __future__ import annotations
 
-import argparse
 import sys
 from pathlib import Path
 
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+
 from team.replay.backpass import catch_calls, needless_refusals, refusals, team_sides
 from team.replay.outcomes import COMMAND_LOGS, game_log_of, match_files_in, one_file, player_logs
-from team.replay.rcg import LogError
-
-TEAM = "DelaunayFC"
+from team.replay.report_cli import TEAM, ReportError, report_parser, run_report
 
 
 def halves(paths: list[str]) -> list[Path]:
@@ -26,10 +25,10 @@ def halves(paths: list[str]) -> list[Path]:
     out: list[Path] = []
     for p in map(Path, paths):
         if not p.is_dir():
-            raise ValueError(f"{p}: not a directory")
+            raise ReportError(f"{p}: not a directory")
         found = sorted(d for d in [p, *p.glob("half*")] if d.is_dir() and match_files_in(d))
         if not found:
-            raise ValueError(f"{p}: no .rcg in it or in its half*/ directories")
+            raise ReportError(f"{p}: no .rcg in it or in its half*/ directories")
         out.extend(found)
     return out
 
@@ -49,11 +48,10 @@ def report(d: Path, team: str = TEAM) -> tuple[int, int, int, int, int]:
 
 
 def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("dirs", nargs="+", metavar="DIR", help="a bench_play --log-dir directory or one half's")
-    ap.add_argument("--team", default=TEAM, help=f"our team name (default {TEAM})")
-    args = ap.parse_args(argv)
-    try:
+    """Print one line per half and the totals; 2 on bad input."""
+    args = report_parser(__doc__).parse_args(argv)
+
+    def body() -> None:
         dirs = halves(args.dirs)
         total = [0] * 5
         for d in dirs:
@@ -61,13 +59,11 @@ def main(argv: list[str] | None = None) -> int:
             total = [a + b for a, b in zip(total, r, strict=True)]
             print(f"{d}: catches {r[0]} (back passes {r[1]}), model disagrees {r[2]}, refused {r[3]} "
                   f"(needless {r[4]})")  # fmt: skip
-    except (ValueError, LogError, OSError) as e:
-        print(f"backpass_report: {e}", file=sys.stderr)
-        return 2
-    print(f"{len(dirs)} halves: our goalie's judged catches {total[0]}, back passes {total[1]} "
-          f"({total[1] / len(dirs):.2f} a half), model disagrees with the referee {total[2]} times; "
-          f"catches refused {total[3]}, needless {total[4]}")  # fmt: skip
-    return 0
+        print(f"{len(dirs)} halves: our goalie's judged catches {total[0]}, back passes {total[1]} "
+              f"({total[1] / len(dirs):.2f} a half), model disagrees with the referee {total[2]} times; "
+              f"catches refused {total[3]}, needless {total[4]}")  # fmt: skip
+
+    return run_report("backpass_report", body)
 
 
 if __name__ == "__main__":

@@ -18,6 +18,10 @@ from pathlib import Path
 
 import numpy as np
 
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+
+from team.replay.report_cli import run_report
+
 HALF_RE = re.compile(r"^half (\d+): (\d+)-(\d+)\b", re.M)
 
 
@@ -75,27 +79,26 @@ def main(argv: list[str] | None = None) -> int:
     args = ap.parse_args(argv)
     if args.permutations < 1:
         ap.error(f"--permutations {args.permutations}: must be at least 1")
-    try:
+
+    def body() -> None:
         runs = [(p, np.array(read_run(Path(p), args.against == "their"), dtype=float)) for p in args.runs]
-    except ValueError as exc:
-        print(f"compare_runs: error: {exc}", file=sys.stderr)
-        return 2
-    what = "conceded" if args.against == "their" else "scored"
-    for p, v in runs:
-        print(f"  {Path(p).name:24s} {len(v):3d} halves  {what} {v.mean():5.2f} a half  "
-              f"({', '.join(str(int(g)) for g in v)})")
-    groups = [v for _, v in runs]
-    allv = np.concatenate(groups)
-    mean, sd = allv.mean(), allv.std(ddof=1) if len(allv) > 1 else 0.0
-    ratio = sd * sd / mean if mean > 0 else math.nan
-    print(f"pooled: {len(allv)} halves, {what} {mean:.2f} a half (std {sd:.2f}, standard error "
-          f"{sd / math.sqrt(len(allv)):.2f}); variance / mean {ratio:.2f} (1 for Poisson counts)")
-    if len(groups) >= 2:
-        print(f"runs: F = {f_statistic(groups):.2f} over {len(groups)} runs; permutation p = "
-              f"{permutation_p(groups, args.permutations):.3f} ({args.permutations} regroupings)")
-    if len(groups) == 2:
-        print(f"Welch t (first - second) = {welch_t(*groups):.2f}")
-    return 0
+        what = "conceded" if args.against == "their" else "scored"
+        for p, v in runs:
+            print(f"  {Path(p).name:24s} {len(v):3d} halves  {what} {v.mean():5.2f} a half  "
+                  f"({', '.join(str(int(g)) for g in v)})")
+        groups = [v for _, v in runs]
+        allv = np.concatenate(groups)
+        mean, sd = allv.mean(), allv.std(ddof=1) if len(allv) > 1 else 0.0
+        ratio = sd * sd / mean if mean > 0 else math.nan
+        print(f"pooled: {len(allv)} halves, {what} {mean:.2f} a half (std {sd:.2f}, standard error "
+              f"{sd / math.sqrt(len(allv)):.2f}); variance / mean {ratio:.2f} (1 for Poisson counts)")
+        if len(groups) >= 2:
+            print(f"runs: F = {f_statistic(groups):.2f} over {len(groups)} runs; permutation p = "
+                  f"{permutation_p(groups, args.permutations):.3f} ({args.permutations} regroupings)")
+        if len(groups) == 2:
+            print(f"Welch t (first - second) = {welch_t(*groups):.2f}")
+
+    return run_report("compare_runs", body)
 
 
 if __name__ == "__main__":

@@ -12,9 +12,7 @@ by x band; --plot draws both tables (needs the plot extra).
 
 from __future__ import annotations
 
-import argparse
 import itertools
-import logging
 import sys
 from pathlib import Path
 
@@ -25,7 +23,7 @@ import numpy as np  # noqa: E402
 
 from team.replay import outcomes as oc  # noqa: E402
 from team.replay import value_fit as vf  # noqa: E402
-from team.replay.rcg import LogError  # noqa: E402
+from team.replay.report_cli import ReportError, reading, report_parser, run_report  # noqa: E402
 
 BANDS = (-52.5, -35.0, -17.5, 0.0, 17.5, 35.0, 52.5)
 
@@ -82,8 +80,7 @@ def plot(table: dict, out: str) -> None:
 
 def main(argv: list[str] | None = None) -> int:
     """Read every game, fit, write the table and print its summary; 2 on bad input."""
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("matches", nargs="+", metavar="DIR_OR_RCG", help="match directory or .rcg file")
+    ap = report_parser(__doc__, inputs="matches", team=False)
     ap.add_argument("--out", required=True, help="the table to write (YAML)")
     ap.add_argument("--team", default="DelaunayFC", help="whose possession is 'ours' (default DelaunayFC)")
     ap.add_argument("--horizon", type=int, default=vf.HORIZON, help=f"cycles (default {vf.HORIZON})")
@@ -91,18 +88,17 @@ def main(argv: list[str] | None = None) -> int:
     args = ap.parse_args(argv)
     if args.horizon < 1:
         ap.error(f"--horizon {args.horizon}: must be at least 1 cycle")
-    logging.basicConfig(level=logging.WARNING, format="%(levelname)s %(name)s: %(message)s")
-    parts, goals, opponents = [], 0, set()
-    try:
-        for i, m in enumerate(args.matches, 1):
-            print(f"reading {i}/{len(args.matches)}: {m}", file=sys.stderr)
+
+    def body() -> None:
+        parts, goals, opponents = [], 0, set()
+        for m in reading(args.matches):
             s, g, other = match_samples(oc.game_log_of(m), args.team, args.horizon)
             parts.append(s)
             goals += g
             opponents.add(other)
         samples = vf.ValueSamples.concat(parts)
         if not samples.ours.any() or samples.ours.all():
-            raise ValueError("no play_on shows of both possessions in these games")
+            raise ReportError("no play_on shows of both possessions in these games")
         table = vf.fit_table(samples, args.horizon)
         table["source"] = {"games": len(parts), "goals": goals, "opponents": sorted(opponents)}
         note = (f"fitted by scripts/fit_possession_value.py from {len(parts)} games ({goals} goals) of "
@@ -110,12 +106,10 @@ def main(argv: list[str] | None = None) -> int:
         vf.save_table(table, args.out, note)
         if args.plot:
             plot(table, args.plot)
-    except (ValueError, OSError, LogError) as exc:
-        print(f"fit_possession_value: error: {exc}", file=sys.stderr)
-        return 2
-    print(f"{len(parts)} games, {goals} goals, {len(samples)} shows -> {args.out}")
-    print(band_table(samples, table))
-    return 0
+        print(f"{len(parts)} games, {goals} goals, {len(samples)} shows -> {args.out}")
+        print(band_table(samples, table))
+
+    return run_report("fit_possession_value", body)
 
 
 if __name__ == "__main__":

@@ -12,7 +12,6 @@ on average before helios' goals (our markers had stepped out to helios' midfield
 
 from __future__ import annotations
 
-import argparse
 import math
 import sys
 from dataclasses import dataclass
@@ -24,8 +23,8 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
 from team.behaviors import goalie as gk  # noqa: E402
-from team.replay.outcomes import match_files_in  # noqa: E402
-from team.replay.rcg import LogError, ShowFrame, read_rcg, slot_index  # noqa: E402
+from team.replay.rcg import ShowFrame, read_rcg, slot_index  # noqa: E402
+from team.replay.report_cli import rcg_paths, report_parser, run_report  # noqa: E402
 
 KICK_JUMP = 0.3  # m/cycle of speed beyond the decayed one: the ball was kicked
 LOOKBACK = 40  # cycles searched back from the goal for the shot
@@ -115,30 +114,6 @@ def goal_report(rcg: str | Path, side: str = "l") -> list[GoalRow]:
     return out
 
 
-def rcg_paths(arg: str) -> list[Path]:
-    """The game logs an argument names: the file itself, or a directory's .rcg files (and one level down;
-    an aborted half's dangling incomplete.rcg link is left out)."""
-    p = Path(arg)
-    if p.is_dir():
-        subdirs = sorted(q for q in p.iterdir() if q.is_dir())
-        found = [rcg for d in (p, *subdirs) for rcg in match_files_in(d)]
-        if not found:
-            raise FileNotFoundError(f"{arg}: no .rcg in this directory or its subdirectories")
-        return found
-    if not p.is_file():
-        raise FileNotFoundError(f"{arg}: no such file or directory")
-    return [p]
-
-
-def all_rcg_paths(args: list[str], script: str) -> list[Path] | None:
-    """rcg_paths of every argument; None after printing the one-line error (``script: ...``) to stderr."""
-    try:
-        return [p for a in args for p in rcg_paths(a)]
-    except FileNotFoundError as e:
-        print(f"{script}: {e}", file=sys.stderr)
-        return None
-
-
 def _yes(flag: bool) -> str:
     return "yes" if flag else "no"
 
@@ -154,31 +129,29 @@ def _line(name: str, r: GoalRow) -> str:
 
 def main(argv: list[str] | None = None) -> int:
     """Print one line per conceded goal and a summary; 2 on bad input."""
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("logs", nargs="+", metavar="RCG_OR_DIR", help="an rcg file, or a directory holding them")
+    ap = report_parser(__doc__, inputs="logs", team=False)
     ap.add_argument("--side", default="l", choices=("l", "r"), help="the conceding side (default l)")
     args = ap.parse_args(argv)
-    rows: list[GoalRow] = []
-    try:
-        paths = [p for a in args.logs for p in rcg_paths(a)]
+
+    def body() -> None:
+        rows: list[GoalRow] = []
+        paths = rcg_paths(args.logs)
         for path in paths:
             for r in goal_report(path, args.side):
                 rows.append(r)
                 print(_line(path.name, r))
-    except (OSError, LogError, ValueError) as exc:
-        print(f"goal_report: {exc}", file=sys.stderr)
-        return 2
-    if not rows:
-        print(f"no goals against side {args.side} in {len(paths)} log(s)")
-        return 0
-    n = len(rows)
-    med = sorted(r.distance for r in rows)[n // 2]
-    print(f"{n} goals in {len(paths)} log(s): median shot distance {med:.1f} m; stoppable (block_dash) "
-          f"from the goalie's state {sum(r.stoppable_real for r in rows)}, from his guard point "
-          f"{sum(r.stoppable_guard for r in rows)}; median nearest defender "
-          f"{sorted(r.defender for r in rows)[n // 2]:.1f} m; field players goal-side of the ball at the "
-          f"shot: {sum(r.goal_side for r in rows) / n:.1f} on average")
-    return 0
+        if not rows:
+            print(f"no goals against side {args.side} in {len(paths)} log(s)")
+            return
+        n = len(rows)
+        med = sorted(r.distance for r in rows)[n // 2]
+        print(f"{n} goals in {len(paths)} log(s): median shot distance {med:.1f} m; stoppable (block_dash) "
+              f"from the goalie's state {sum(r.stoppable_real for r in rows)}, from his guard point "
+              f"{sum(r.stoppable_guard for r in rows)}; median nearest defender "
+              f"{sorted(r.defender for r in rows)[n // 2]:.1f} m; field players goal-side of the ball at the "
+              f"shot: {sum(r.goal_side for r in rows) / n:.1f} on average")
+
+    return run_report("goal_report", body)
 
 
 if __name__ == "__main__":

@@ -15,12 +15,12 @@ Usage: python scripts/goalie_replay.py DIR_OR_RCG [...] [--lead N] [--side l|r] 
 
 from __future__ import annotations
 
-import argparse
 import math
 import sys
 from collections import Counter, defaultdict
 from collections.abc import Callable
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -34,7 +34,8 @@ from team.behaviors import goalie as gk
 from team.body import DEFAULT_BODY, step_dash, turn_actual
 from team.geometry import RAD, normalize_angle
 from team.replay.belief import belief_path, read_belief
-from team.replay.rcg import LogError, ShowFrame, read_rcg, slot_index
+from team.replay.rcg import ShowFrame, read_rcg, slot_index
+from team.replay.report_cli import rcg_paths, reading, report_parser, run_report
 from team.replay.stats import match_stats
 
 State = tuple[float, float, float, float, float]  # x, y, vx, vy, body (our frame)
@@ -167,8 +168,8 @@ def _belief_rows(rcg: Path, team: str | None = None) -> dict[int, np.ndarray] | 
 
 
 def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("logs", nargs="+", metavar="DIR_OR_RCG")
+    """Replay every shot (or goal) against us and print the verdicts; 2 on bad input."""
+    ap = report_parser(__doc__, inputs="logs", team=False)
     ap.add_argument("--lead", type=int, default=12, help="cycles before the shot the replay starts (12)")
     ap.add_argument("--side", choices=("l", "r"), default="l", help="our side in the logs (default l)")
     ap.add_argument("--all-shots", action="store_true",
@@ -178,25 +179,22 @@ def main(argv: list[str] | None = None) -> int:
     a = ap.parse_args(argv)
     if a.lead < 0:
         ap.error(f"--lead must be >= 0, not {a.lead}")
-    paths = gr.all_rcg_paths(a.logs, "goalie_replay")
-    if paths is None:
-        return 2
+    return run_report("goalie_replay", lambda: _report(a))
+
+
+def _report(a: Any) -> None:
+    paths = rcg_paths(a.logs)
     kinds: Counter = Counter()
     verdicts: dict[str, Counter] = defaultdict(Counter)
     errors: dict[int, dict[str, list[float]]] = defaultdict(lambda: defaultdict(list))
     seen_at: Counter = Counter()
     no_belief = 0
-    for i, path in enumerate(paths, 1):
-        print(f"reading {i}/{len(paths)}: {path}", file=sys.stderr)
-        try:
-            frames = {f.time: f for f in read_rcg(path, strict=False) if not f.stime}
-            shots = shots_against(path, a.side, a.all_shots)
-            first = next(iter(frames.values()), None)
-            team = None if first is None else (first.team_l if a.side == "l" else first.team_r)
-            belief = _belief_rows(path, team) if a.beliefs else None
-        except (LogError, OSError, ValueError) as e:
-            print(f"goalie_replay: {path}: {e}", file=sys.stderr)
-            return 2
+    for path in reading(paths):
+        frames = {f.time: f for f in read_rcg(path, strict=False) if not f.stime}
+        shots = shots_against(path, a.side, a.all_shots)
+        first = next(iter(frames.values()), None)
+        team = None if first is None else (first.team_l if a.side == "l" else first.team_r)
+        belief = _belief_rows(path, team) if a.beliefs else None
         no_belief += a.beliefs and belief is None
         for shot_time, outcome in shots:
             res = replay(frames, shot_time, a.side, a.lead, kinds=kinds)
@@ -231,7 +229,6 @@ def main(argv: list[str] | None = None) -> int:
                                                         for name in PERCEPTION))
             print("first cycle his belief shows the shot on target (0 = the first cycle the ball flies): "
                   + ", ".join(f"{k}: {c}" for k, c in sorted(seen_at.items())))
-    return 0
 
 
 if __name__ == "__main__":

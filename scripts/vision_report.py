@@ -12,7 +12,6 @@ present: bench_play --player-log-level DEBUG)
 
 from __future__ import annotations
 
-import argparse
 import math
 import re
 import sys
@@ -20,12 +19,10 @@ from collections import Counter
 from collections.abc import Iterable
 from pathlib import Path
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-import goal_report as gr
-
-from team.replay.rcg import LogError, ShowFrame, read_rcg, slot_index
+from team.replay.rcg import ShowFrame, read_rcg, slot_index
+from team.replay.report_cli import rcg_paths, reading, report_parser, run_report
 
 #: True player-ball distance bins (m); below FEEL_DIST the server reports the ball in any direction.
 DIST_BINS = ((3.0, 10.0), (10.0, 20.0), (20.0, 40.0), (40.0, math.inf))
@@ -105,38 +102,35 @@ def near_runs(runs: list[tuple[int, int]], frames: dict[int, ShowFrame], side: s
 
 
 def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("logs", nargs="+", metavar="DIR_OR_RCG")
+    """Print the view-cone table and the search runs; 2 on bad input."""
+    ap = report_parser(__doc__, inputs="logs", team=False)
     ap.add_argument("--side", choices=("l", "r"), default="l", help="our side in the logs (default l)")
     ap.add_argument("--team", default="DelaunayFC", help="our team name: DEBUG logs are <team>-<unum>.log")
     a = ap.parse_args(argv)
-    paths = gr.all_rcg_paths(a.logs, "vision_report")
-    if paths is None:
-        return 2
+    return run_report("vision_report", lambda: _report(a.logs, a.side, a.team))
+
+
+def _report(logs: list[str], side: str, team: str) -> None:
+    paths = rcg_paths(logs)
     total: Counter = Counter()
     inside: Counter = Counter()
     lengths: list[int] = []
     play_cycles = search_total = 0
     logs_read = 0
-    for i, path in enumerate(paths, 1):
-        print(f"reading {i}/{len(paths)}: {path}", file=sys.stderr)
-        try:
-            frames = {f.time: f for f in read_rcg(path, strict=False) if not f.stime}
-        except (LogError, OSError) as e:
-            print(f"vision_report: {path}: {e}", file=sys.stderr)
-            return 2
-        t, n = ball_in_view(frames.values(), a.side)
+    for path in reading(paths):
+        frames = {f.time: f for f in read_rcg(path, strict=False) if not f.stime}
+        t, n = ball_in_view(frames.values(), side)
         total.update(t)
         inside.update(n)
         for unum in range(1, 12):
-            log = path.parent / f"{a.team}-{unum}.log"
+            log = path.parent / f"{team}-{unum}.log"
             if not log.is_file():
                 continue
             logs_read += 1
             with log.open(encoding="utf-8", errors="replace") as fh:
                 cycles = search_cycles(fh)
             search_total += len(cycles)
-            lengths += near_runs(search_runs(cycles), frames, a.side, unum)
+            lengths += near_runs(search_runs(cycles), frames, side, unum)
             play_cycles += sum(1 for f in frames.values() if f.playmode == "play_on")
     bins = [_bin(lo) for lo, _ in DIST_BINS]
     print(f"ball inside the view cone, play_on, {len(paths)} log(s) (ball within {FEEL_DIST:g} m is felt: "
@@ -155,7 +149,6 @@ def main(argv: list[str] | None = None) -> int:
               f"cycles; {LONG_RUN}+ cycles: {len(long_runs)} runs, {share:.0f} % of those runs' cycles")
     else:
         print("no DEBUG player logs beside the rcg(s): search runs not counted")
-    return 0
 
 
 if __name__ == "__main__":

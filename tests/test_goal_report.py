@@ -48,19 +48,3 @@ def test_bad_input_is_one_line_and_exit_code_2(tmp_path: Path, capsys: pytest.Ca
     assert len(err) == 2 and all(line.startswith("goal_report: ") for line in err)
     with pytest.raises(ValueError, match="side"):
         gr.goal_report(tmp_path / "x.rcg", "x")
-
-
-def test_rcg_paths_skip_an_aborted_halfs_dangling_link(tmp_path: Path,
-                                                       capsys: pytest.CaptureFixture[str]) -> None:
-    """A half killed mid-match leaves incomplete.rcg pointing at nothing: the directory's real logs are
-    still found, and a directory with only such a link is a one-line error."""
-    gr = load_script("goal_report")
-    (tmp_path / "half1").mkdir()
-    (tmp_path / "half2").mkdir()
-    real = tmp_path / "half1" / "m.rcg"
-    real.write_text("ULG6\n")
-    (tmp_path / "half2" / "incomplete.rcg").symlink_to(tmp_path / "half2" / "gone.rcg")
-    assert gr.rcg_paths(str(tmp_path)) == [real]
-    assert gr.all_rcg_paths([str(tmp_path / "half2")], "x") is None
-    err = capsys.readouterr().err.strip().splitlines()
-    assert len(err) == 1 and err[0].startswith("x: ") and "half2" in err[0]

@@ -2,10 +2,12 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import pytest
 from script_module import load_script
 
-from team.replay.report_cli import ReportError, reading, report_parser, run_report
+from team.replay.report_cli import ReportError, rcg_paths, reading, report_parser, run_report
 
 
 def test_run_report_turns_input_errors_into_one_line_and_status_2(capsys: pytest.CaptureFixture[str]) -> None:
@@ -52,3 +54,22 @@ def test_chance_report_names_a_bad_band(capsys: pytest.CaptureFixture[str]) -> N
     assert load_script("chance_report").main(["x.rcg", "--band", "20", "15"]) == 2
     err = capsys.readouterr().err.splitlines()
     assert err == ["chance_report: error: --band 20 15 must rise and --ahead 5 be >= 0"]
+
+
+def test_rcg_paths_skip_an_aborted_halfs_dangling_link(tmp_path: Path,
+                                                       capsys: pytest.CaptureFixture[str]) -> None:
+    """A half killed mid-match leaves incomplete.rcg pointing at nothing: the directory's real logs are
+    still found (a file argument as itself), and a directory with only such a link is a one-line error
+    naming it."""
+    (tmp_path / "half1").mkdir()
+    (tmp_path / "half2").mkdir()
+    real = tmp_path / "half1" / "m.rcg"
+    real.write_text("ULG6\n")
+    (tmp_path / "half2" / "incomplete.rcg").symlink_to(tmp_path / "half2" / "gone.rcg")
+    assert rcg_paths([str(tmp_path)]) == [real]
+    assert rcg_paths([str(real), str(tmp_path / "half1")]) == [real, real]
+    with pytest.raises(FileNotFoundError, match=r"half2: no \.rcg"):
+        rcg_paths([str(tmp_path / "half2")])
+    assert load_script("goal_report").main([str(tmp_path / "half2")]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and err[0].startswith("goal_report: error: ") and "half2" in err[0]

@@ -1,5 +1,6 @@
-"""The shell the match reports (scripts/*_report.py, calibrate_actions.py) share: their argument parser, the
-progress line per match read, and one line and exit status 2 for input they cannot use, never a traceback.
+"""The shell the match reports (scripts/*_report.py, calibrate_*.py, goalie_replay, compare_runs,
+fit_possession_value) share: their argument parser, the game logs their arguments name, the progress line
+per match read, and one line and exit status 2 for input they cannot use, never a traceback.
 """
 
 from __future__ import annotations
@@ -8,7 +9,10 @@ import argparse
 import logging
 import sys
 from collections.abc import Callable, Iterator, Sequence
+from pathlib import Path
 from typing import TypeVar
+
+from team.replay.outcomes import match_files_in
 
 T = TypeVar("T")
 TEAM = "DelaunayFC"
@@ -29,6 +33,26 @@ def report_parser(doc: str | None, inputs: str = "dirs", team: bool = True) -> a
     if team:
         ap.add_argument("--team", default=TEAM, help=f"our team name (default {TEAM})")
     return ap
+
+
+def rcg_paths(args: Sequence[str]) -> list[Path]:
+    """The game logs the arguments name: a file itself, or a directory's .rcg files and those one level down
+    (bench_play's half*/; an aborted half's dangling incomplete.rcg link left out); FileNotFoundError naming
+    the argument that holds none."""
+    out: list[Path] = []
+    for arg in args:
+        p = Path(arg)
+        if p.is_dir():
+            subdirs = sorted(q for q in p.iterdir() if q.is_dir())
+            found = [rcg for d in (p, *subdirs) for rcg in match_files_in(d)]
+            if not found:
+                raise FileNotFoundError(f"{arg}: no .rcg in this directory or its subdirectories")
+            out.extend(found)
+        elif p.is_file():
+            out.append(p)
+        else:
+            raise FileNotFoundError(f"{arg}: no such file or directory")
+    return out
 
 
 def reading(items: Sequence[T]) -> Iterator[T]:
