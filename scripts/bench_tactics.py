@@ -93,7 +93,7 @@ def main(argv: list[str] | None = None) -> int:
               f" receiver in {agree}/{args.n} situations")
     if args.reference is not None:
         from team.replay.rcg import LogError
-        from team.tactics.reference import calibrate, compare_with_log, format_calibration, format_report
+        from team.replay.reference import calibrate, compare_with_log, format_calibration, format_report
 
         try:
             print(f"\ndecisions at the final play_on kicks of {args.reference}:")

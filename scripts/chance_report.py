@@ -3,7 +3,7 @@
 Usage: python scripts/chance_report.py DIR_OR_RCG [...] [--ahead M] [--band LO HI]
 For every final kick in the band (the kicker's frame) our own with-ball decision is rebuilt from the show
 before it, every player known exactly, and the best success of a pass or through pass taken at least
---ahead m up the pitch is read (team.tactics.reference.forward_chances). Printed per side: the kicks and
+--ahead m up the pitch is read (team.replay.reference.forward_chances). Printed per side: the kicks and
 the share of them with such a pass at p >= 0.5, 0.7 and 0.9. Session 26 against helios: 8 % of ours at
 p >= 0.5, 26 % of helios' against us: the forward passes we do not play were mostly not there to play.
 """
@@ -17,8 +17,8 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
 from team.replay import outcomes as oc  # noqa: E402
+from team.replay.reference import CHANCE_BAND, FORWARD_AHEAD, forward_chances  # noqa: E402
 from team.replay.report_cli import ReportError, reading, report_parser, run_report  # noqa: E402
-from team.tactics.reference import CHANCE_BAND, FORWARD_AHEAD, forward_chances  # noqa: E402
 
 LEVELS = (0.5, 0.7, 0.9)
 

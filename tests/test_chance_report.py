@@ -1,4 +1,4 @@
-"""Forward chances (team.tactics.reference.best_forward_pass / forward_chances, scripts/chance_report.py)."""
+"""Forward chances (team.replay.reference.best_forward_pass / forward_chances, scripts/chance_report.py)."""
 
 from __future__ import annotations
 
@@ -7,8 +7,8 @@ from pathlib import Path
 import pytest
 from script_module import load_script
 
+from team.replay.reference import best_forward_pass, forward_chances, logged_kicks
 from team.tactics import Snapshot
-from team.tactics.reference import best_forward_pass, forward_chances, logged_kicks
 from team.tactics.snapshot import PlayerInfo
 
 KEEPER = PlayerInfo(1, 51.0, 0.0, goalie=True)

@@ -13,7 +13,7 @@ from script_module import load_script
 from team.replay import hindsight as hs
 from team.replay import outcomes as oc
 from team.replay import rcg as R
-from team.tactics.reference import snapshot_at
+from team.replay.reference import snapshot_at
 
 HEADER = "2026-12-13 10:41:02,123 HELIOS_A-9 INFO team.agent: "
 AGENT_FMT = "%s %s at (%.1f, %.1f): %s -> %s (%s; p %.2f)"

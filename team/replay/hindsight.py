@@ -3,7 +3,7 @@ went wrong.
 
 For each of our matched kick decisions (team.replay.outcomes) the same kick is valued again by the
 decision's own evaluation (team.tactics.decide.evaluate_candidate, the skills' reach model) from the show
-of the kick cycle with every player known exactly (team.tactics.reference.snapshot_at):
+of the kick cycle with every player known exactly (team.replay.reference.snapshot_at):
 
 * ``planned``: the kick the command meant (its noise-free effect on the true ball, doc §5.3);
 * ``actual``: the ball as it left the foot (the next show's velocity, kick noise included).
@@ -28,10 +28,10 @@ from team.body import body_params_from
 from team.geometry import RAD, normalize_angle
 from team.replay import outcomes as oc
 from team.replay import rcg as R
+from team.replay.reference import snapshot_at
 from team.tactics.candidates import Candidate
 from team.tactics.decide import evaluate_candidate
 from team.tactics.reach import skill_intercept
-from team.tactics.reference import snapshot_at
 from team.tactics.snapshot import Snapshot
 
 KINDS = ("pass", "through", "clear")  # kicks to a point or a receiver; dribbles and shots are valued apart

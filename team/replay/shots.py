@@ -3,7 +3,7 @@
 
 The margin is the shot model's own (team.tactics.shoot: the first opponent's reach time along the ball's
 path, goalie catch radius included, minus the ball's time to the line), computed from the show of the kick
-with every player at his true position (team.tactics.reference.snapshot_at) and the ball as it left the
+with every player at his true position (team.replay.reference.snapshot_at) and the ball as it left the
 foot. A shot is a final play_on kick after which the untouched ball would cross the line between the posts
 (team.replay.stats.is_shot); it scored when the kicker's side scores within GOAL_WITHIN cycles. Pooled over
 matches, the share of goals by margin is what the shot logistic (reach.SHOT_MARGIN_CENTER / _SCALE) should
@@ -17,9 +17,9 @@ from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
+from team.replay.reference import logged_kicks, snapshot_at
 from team.tactics.evaluate import HALF_L, NEVER, Evaluator, InterceptFn, success_from_margin
 from team.tactics.reach import skill_intercept
-from team.tactics.reference import logged_kicks, snapshot_at
 from team.tactics.shoot import line_race
 from team.tactics.snapshot import Snapshot
 

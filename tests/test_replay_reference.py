@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import pytest
 
-from team.tactics.reference import calibrate, compare_with_log, logged_kicks
+from team.replay.reference import calibrate, compare_with_log, logged_kicks
 
 RCG = "reference/matches/helios-vs-helios-synch-half.rcg.gz"
 
