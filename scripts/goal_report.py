@@ -23,7 +23,7 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
 from team.behaviors import goalie as gk  # noqa: E402
-from team.replay.rcg import ShowFrame, read_rcg, slot_index  # noqa: E402
+from team.replay.rcg import ShowFrame, read_rcg, side_sign, slot_index  # noqa: E402
 from team.replay.report_cli import rcg_paths, report_parser, run_report  # noqa: E402
 
 KICK_JUMP = 0.3  # m/cycle of speed beyond the decayed one: the ball was kicked
@@ -52,13 +52,9 @@ class GoalRow:
         return math.hypot(self.shot[0] + 52.5, self.shot[1])
 
 
-def _mirror(side: str) -> float:
-    return 1.0 if side == "l" else -1.0
-
-
 def _shot_row(frames: dict[int, ShowFrame], goal_time: int, side: str) -> GoalRow | None:
     """The row for a goal against ``side`` scored at ``goal_time`` (None when no shot is found)."""
-    m = _mirror(side)
+    m = side_sign(side)
     kick = None
     for t in range(goal_time - 1, goal_time - LOOKBACK, -1):
         a, b = frames.get(t - 1), frames.get(t)

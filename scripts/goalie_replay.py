@@ -34,7 +34,7 @@ from team.behaviors import goalie as gk
 from team.body import DEFAULT_BODY, step_dash, turn_actual
 from team.geometry import RAD, normalize_angle
 from team.replay.belief import belief_path, read_belief
-from team.replay.rcg import ShowFrame, read_rcg, slot_index
+from team.replay.rcg import ShowFrame, read_rcg, side_sign, slot_index
 from team.replay.report_cli import rcg_paths, reading, report_parser, run_report
 from team.replay.stats import match_stats
 
@@ -77,7 +77,7 @@ def _ball(frames: dict[int, ShowFrame], t: int, m: float) -> tuple[tuple[float, 
 
 
 def _keeper(frames: dict[int, ShowFrame], t: int, side: str) -> State:
-    m = 1.0 if side == "l" else -1.0
+    m = side_sign(side)
     k = frames[t].player(slot_index(side, 1))
     return m * k.x, m * k.y, m * k.vx, m * k.vy, k.body if side == "l" else normalize_angle(k.body + 180.0)
 
@@ -88,7 +88,7 @@ def replay(frames: dict[int, ShowFrame], shot_time: int, side: str, lead: int, s
     cycle late; None when frames are missing or the shot does not head for the goal."""
     if any(t not in frames for t in range(shot_time - lead - 1, shot_time + 2)):
         return None
-    m = 1.0 if side == "l" else -1.0
+    m = side_sign(side)
     (bx, by), _ = _ball(frames, shot_time, m)
     nx = frames[shot_time + 1]
     path = gk.shot_path((bx, by), (m * nx.ball[0] - bx, m * nx.ball[1] - by))
@@ -132,7 +132,7 @@ def perception(frames: dict[int, ShowFrame], belief: dict[int, np.ndarray], shot
     span = range(shot_time - lead, shot_time + 4)
     if any(t not in frames or t not in belief for t in span):
         return None
-    m = 1.0 if side == "l" else -1.0
+    m = side_sign(side)
     slot = slot_index(side, 1)
     out: dict[int, dict[str, float]] = {}
     for t in range(shot_time - lead, shot_time + 1):

@@ -14,6 +14,7 @@ from team.replay import hindsight as hs
 from team.replay import outcomes as oc
 from team.replay import rcg as R
 from team.replay.reference import snapshot_at
+from team.tactics.decide import reason_receiver
 
 HEADER = "2026-12-13 10:41:02,123 HELIOS_A-9 INFO team.agent: "
 AGENT_FMT = "%s %s at (%.1f, %.1f): %s -> %s (%s; p %.2f)"
@@ -59,7 +60,7 @@ def test_seen_before_any_show_of_the_window() -> None:
     ("hold: nearest opp 3 in 2.0", 0),
 ])
 def test_receiver_from_the_logged_reason(reason: str, unum: int) -> None:
-    assert hs._receiver(reason) == unum
+    assert reason_receiver(reason) == unum
 
 
 def _first_reach(px: float, py: float, speed: float, radius: float, bx: float, by: float, vx: float,

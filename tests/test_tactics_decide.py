@@ -10,7 +10,8 @@ from hypothesis import strategies as st
 from test_tactics_evaluate import brute_first
 
 from team.tactics import Action, PlayerInfo, Snapshot, decide_with_ball, rank_actions
-from team.tactics.evaluate import Reacher
+from team.tactics.decide import reason_receiver
+from team.tactics.evaluate import NEVER, Reacher
 from team.tactics.offside import offside_applies
 from team.tactics.reach import skill_intercept
 from team.tactics.shoot import best_shot, on_target_probability
@@ -322,3 +323,20 @@ def test_passes_back_outside_our_third_gain_less(bx: float, monkeypatch: pytest.
         want = a.score * (0.85 if back else 1.0)  # BACK_FACTOR as a literal: the rule's number
         assert with_rule[key].score == pytest.approx(want, rel=1e-9), (key, back)
     assert any(a.receive_at[0] < bx - dm.BACK_MIN for a in plain.values())  # a back pass was judged
+
+
+@pytest.mark.parametrize("model", MODELS)
+def test_the_reason_names_the_receiver_the_action_has(model):
+    """The logs carry reasons, not receivers (team.replay.hindsight reads them back): for every ranked pass
+    or dribble the taker parsed from its reason is the action's receiver (0 when nobody of ours takes it);
+    holds and shots name none (a clear names whoever of ours takes it first: the Action does not carry it)."""
+    s = snap((-10.0, 0.0), mates=[(9, 15.0, 0.0), (6, -18.0, 15.0), (7, -5.0, -12.0)],
+             opps=[*DEEP_DEFENCE, (7, -20.0, 28.0), (8, -4.0, -6.0)])
+    acts = ranked(s, model)
+    kicks = [a for a in acts if a.kind in ("pass", "through")]
+    assert any(a.receive_cycle < NEVER for a in kicks)
+    for a in acts:
+        if a.kind == "clear":
+            continue
+        want = a.receiver if a.kind in ("pass", "through", "dribble") and a.receive_cycle < NEVER else 0
+        assert reason_receiver(a.reason) == want, a.reason

@@ -20,6 +20,7 @@ from dataclasses import dataclass
 
 from team.landmarks import PITCH_HALF_LENGTH
 from team.replay.outcomes import Frame
+from team.replay.rcg import side_sign
 
 CONTROL_DIST = 3.0  # m: their nearest player this near the ball has it (a dribbler kicks it 1-3 m ahead)
 GOAL_SIDE_MARGIN = 1.0
@@ -49,7 +50,7 @@ def defence_summary(frames: Iterable[Frame], side: str) -> DefenceSummary:
     """The summary for the team on ``side`` ('l' or 'r') over ``frames`` in time order."""
     if side not in ("l", "r"):
         raise ValueError(f"side must be 'l' or 'r', got {side!r}")
-    sign = 1.0 if side == "l" else -1.0
+    sign = side_sign(side)
     shows = 0
     goal_side = 0
     nearest = 0.0

@@ -13,6 +13,7 @@ from dataclasses import dataclass
 
 from team.replay.outcomes import Frame
 from team.replay.possession import ball_holders
+from team.replay.rcg import side_sign
 from team.tactics.offside import offside_line_for_us
 
 BAND = 15.0
@@ -40,7 +41,7 @@ def depth_by_band(frames: Iterable[Frame], side: str) -> list[DepthRow]:
     """One row per ball band (15 m, from our goal line) holding play_on shows, for the team on `side`."""
     if side not in ("l", "r"):
         raise ValueError(f"side must be 'l' or 'r', got {side!r}")
-    sign = 1.0 if side == "l" else -1.0
+    sign = side_sign(side)
     sums: dict[int, list[float]] = {}
     for f in frames:
         if f.playmode != "play_on":

@@ -22,6 +22,7 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 
 from team.replay.outcomes import Frame, Touch
+from team.replay.rcg import side_sign
 from team.tactics.offside import offside_line_for_us
 
 BAND = (0.0, 26.25)  # ball x of the passer's touch (the side's frame): their half up to the x = 26 line
@@ -69,7 +70,7 @@ def forward_play(touches: Sequence[Touch], frames: Mapping[int, Frame], team: st
     player's touch, the passes among them, and the shape ahead of the ball at each."""
     if side not in ("l", "r"):
         raise ValueError(f"side must be 'l' or 'r', got {side!r}")
-    sign = 1.0 if side == "l" else -1.0
+    sign = side_sign(side)
     out = ForwardStats()
     for a, b in itertools.pairwise(touches):
         if a.team != team or (a.unum == b.unum and b.team == team):

@@ -24,13 +24,12 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from team.behaviors.with_ball import kick_effect
-from team.body import body_params_from
 from team.geometry import RAD, normalize_angle
 from team.replay import outcomes as oc
 from team.replay import rcg as R
-from team.replay.reference import snapshot_at
+from team.replay.reference import log_types, note_goalies, snapshot_at
 from team.tactics.candidates import Candidate
-from team.tactics.decide import evaluate_candidate
+from team.tactics.decide import evaluate_candidate, reason_receiver
 from team.tactics.reach import skill_intercept
 from team.tactics.snapshot import Snapshot
 
@@ -53,10 +52,6 @@ class Hindsight:
     kept: bool
     received: bool = False
     taker_seen: bool | None = None
-
-
-def _mirror(side: str) -> float:
-    return 1.0 if side == "l" else -1.0
 
 
 def candidate_for(snap: Snapshot, kind: str, receiver: int, vx: float, vy: float,
@@ -113,11 +108,8 @@ class MatchShows:
         for f in game.frames():
             self.collector(f)
             self.by_time.setdefault(f.time, f)
-            for i in range(R.N_SLOTS):
-                if int(f.ints[i, R.T_STATE]) & R.STATE_GOALIE:
-                    self.goalie[i] = True
-        self.types = {int(t): body_params_from(game.server_param, d) for t, d in game.player_types.items()}
-        self.decay = game.param("ball_decay", 0.94)
+            note_goalies(f, self.goalie)
+        self.types, self.decay = log_types(game)
 
     def hindsight(self, side: str, unum: int, time: int, kind: str, receiver: int, command: str,
                   logged: float, kept: bool, taker: tuple[str, int] | None,
@@ -130,7 +122,7 @@ class MatchShows:
         slot = R.slot_index(side, unum)
         if before is not None:
             snap = snapshot_at(before, slot, self.types, self.goalie)
-            k = _mirror(side)
+            k = R.side_sign(side)
             ball, vel = (snap.ball_x, snap.ball_y), (snap.ball_vx, snap.ball_vy)
             eff = kick_effect(snap.x, snap.y, snap.body, ball, vel, command, snap.me_params)
             if eff is not None:
@@ -143,12 +135,6 @@ class MatchShows:
                 window = [self.by_time.get(t) for t in range(time - SEEN_CYCLES + 1, time + 1)]
                 seen = seen_before(window, slot, R.slot_index(*taker))
         return Hindsight(kind, logged, planned, actual, kept, received, seen)
-
-
-def _receiver(reason: str) -> int:
-    """The receiver a logged reason names ("pass: 9 takes it @4.0, ...") or 0."""
-    head = reason.split(":", 1)[1].split() if ":" in reason else []
-    return int(head[0]) if len(head) > 2 and head[0].isdigit() and head[1] == "takes" else 0
 
 
 def match_hindsight(directory: str | Path, team: str = "DelaunayFC",
@@ -167,7 +153,7 @@ def match_hindsight(directory: str | Path, team: str = "DelaunayFC",
     for s in res.samples:
         if s.kind not in want or (s.kept and s.next_unum == s.unum):
             continue
-        recv = _receiver(s.reason)
+        recv = reason_receiver(s.reason)
         taker = None if s.kept else (other, s.next_unum)
         out.append(shows.hindsight(side, s.unum, s.time, s.kind, recv, s.command, s.p, s.kept, taker,
                                    s.kept and recv > 0 and s.next_unum == recv))

@@ -14,6 +14,7 @@ from collections.abc import Iterable, Iterator, Mapping, Sequence
 from dataclasses import dataclass
 
 from team.replay.outcomes import Frame, Touch
+from team.replay.rcg import side_sign
 
 ZONES = ((-52.5, -17.5, "own third"), (-17.5, 0.0, "own half"), (0.0, 17.5, "their half"),
          (17.5, 52.5, "their third"))
@@ -46,7 +47,7 @@ def chains(touches: Sequence[Touch], frames: Mapping[int, Frame], team: str, sid
     A chain starts at a touch of `team` after one of the other side (or the log's start) and ends at the
     other side's next touch; max_x is the ball's furthest x in the side's frame over the shows from its
     first touch to that end. Touches in a cycle without a show are skipped."""
-    sign = 1.0 if side == "l" else -1.0
+    sign = side_sign(side)
     runs: list[tuple[list[Touch], Touch | None]] = []
     run: list[Touch] = []
     for t in touches:

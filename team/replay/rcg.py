@@ -83,6 +83,12 @@ def slot_index(side: str, unum: int) -> int:
     return unum - 1 if side == "l" else 10 + unum
 
 
+def side_sign(side: str) -> float:
+    """+1 for the left side ("l"), -1 for the right: a side's own frame is the log's, the right's rotated by
+    180 degrees (its x and y negated)."""
+    return 1.0 if side == "l" else -1.0
+
+
 def slot_player(index: int) -> tuple[str, int]:
     """Inverse of :func:`slot_index`: (side, unum) of row ``index``."""
     return ("l", index + 1) if index < 11 else ("r", index - 10)

@@ -13,7 +13,7 @@ from collections import Counter
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from team.body import body_params_from
+from team.body import BodyParams, body_params_from
 from team.replay import rcg as R
 from team.replay.stats import is_shot
 from team.tactics.decide import decide_with_ball, rank_actions
@@ -43,11 +43,25 @@ class ReferenceReport:
         return ok / n if n else 0.0
 
 
+def log_types(game: R.GameLog) -> tuple[dict[int, BodyParams], float]:
+    """(player types as BodyParams by type id, ball decay) of a game log's headers."""
+    types = {int(t): body_params_from(game.server_param, d) for t, d in game.player_types.items()}
+    return types, game.param("ball_decay", 0.94)
+
+
+def note_goalies(f: R.ShowFrame, goalie: list[bool]) -> None:
+    """Mark in `goalie` (one flag per slot) the slots whose state in show f has the goalie bit."""
+    st = f.ints[:, R.T_STATE]
+    for i in range(R.N_SLOTS):
+        if int(st[i]) & R.STATE_GOALIE:
+            goalie[i] = True
+
+
 def snapshot_at(f: R.ShowFrame, slot: int, types: dict, goalie: list[bool]) -> Snapshot:
     """Snapshot of the player in `slot` from show f, every player known exactly, in his team's frame (the
     right team is rotated)."""
     side = "l" if slot < 11 else "r"
-    k = 1.0 if side == "l" else -1.0
+    k = R.side_sign(side)
     fl = f.floats
     st = f.ints[:, R.T_STATE]
     mates, opps = [], []
@@ -82,17 +96,15 @@ def logged_kicks(rcg_path: str | Path) -> tuple[list[R.ShowFrame], list[LoggedKi
     """(frames, final kicks, player types as BodyParams, goalie flags per slot, ball decay) of a game log."""
     game = R.read_rcg(rcg_path)
     frames = list(game.frames())
-    types = {int(t): body_params_from(game.server_param, d) for t, d in game.player_types.items()}
-    decay = game.param("ball_decay", 0.94)
+    types, decay = log_types(game)
     goalie = [False] * R.N_SLOTS
     touches: list[tuple[int, int]] = []  # (frame index, slot) of every kick / tackle / catch
     kicks: list[tuple[int, int]] = []
     for k, f in enumerate(frames):
+        note_goalies(f, goalie)
         st = f.ints[:, R.T_STATE]
         for i in range(R.N_SLOTS):
             s = int(st[i])
-            if s & R.STATE_GOALIE:
-                goalie[i] = True
             kick = s & R.STATE_KICK and not s & R.STATE_KICK_FAULT
             other = (s & R.STATE_CATCH and not s & R.STATE_CATCH_FAULT) or (
                 s & R.STATE_TACKLE and not s & R.STATE_TACKLE_FAULT)

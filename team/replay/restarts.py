@@ -13,6 +13,7 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
 from team.replay.outcomes import Frame, Touch
+from team.replay.rcg import side_sign
 
 KINDS = ("kick_off", "free_kick", "indirect_free_kick", "goal_kick", "kick_in", "corner_kick")
 LOST_WINDOW = 30  # cycles after the kick in which a touch of the other side counts as the restart lost
@@ -50,7 +51,7 @@ def restarts(frames: Mapping[int, Frame], touches: Sequence[Touch], team: str, s
     The kick is taken as the restart's last show (for a goal kick: the ball leaving the penalty area); the
     touches after it decide first_theirs and lost. Restarts ending otherwise (drop_ball, a new stoppage)
     are left out."""
-    sign = 1.0 if side == "l" else -1.0
+    sign = side_sign(side)
     modes = {f"{k}_{side}": k for k in KINDS}
     times = sorted(frames)
     touch_times = [x.time for x in touches]  # touches come sorted by time (outcomes.find_touches)

@@ -178,7 +178,7 @@ def is_shot(x: float, y: float, vx: float, vy: float, side: str, decay: float, g
             goal_x: float) -> bool:
     """Would a ball at (x, y) with velocity (vx, vy), decaying by ``decay`` a cycle and touched by no one,
     cross the goal line that ``side`` attacks between the posts?"""
-    sign = 1.0 if side == "l" else -1.0
+    sign = R.side_sign(side)
     gx = sign * goal_x
     dx = (gx - x) * sign  # distance to the line, positive in front of it
     if dx <= 0.0:

@@ -20,6 +20,7 @@ from team.landmarks import PITCH_HALF_LENGTH as HALF_L
 from team.landmarks import PITCH_HALF_WIDTH as HALF_W
 from team.replay.outcomes import Frame
 from team.replay.possession import HOLD_RADIUS, ball_holders
+from team.replay.rcg import side_sign
 from team.tactics.valuation import FORMAT
 
 HORIZON = 300  # cycles after a show whose goals count for it (helios scored ~1 a half: a few chains on)
@@ -75,7 +76,7 @@ def possession_samples(frames: Mapping[int, Frame], team_side: str, horizon: int
             continue
         t = f.time
         bx, by = f.ball
-        sign = 1.0 if side == "l" else -1.0
+        sign = side_sign(side)
         w = (g_t > t) & (g_t <= t + horizon)
         ours.append(side == team_side)
         xs.append(sign * bx)

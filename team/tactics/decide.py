@@ -196,6 +196,13 @@ def _reason(kind: str, o: Outcome) -> str:
     return f"{kind}: {o.who_recv} takes it @{o.cycle:.1f}, {opp}"
 
 
+def reason_receiver(reason: str) -> int:
+    """The receiver a reason of _reason's names ("pass: 9 takes it @4.0, ...") or 0: the player logs carry
+    an action's reason, not its receiver (team.replay.hindsight reads them back)."""
+    head = reason.split(":", 1)[1].split() if ":" in reason else []
+    return int(head[0]) if len(head) > 2 and head[0].isdigit() and head[1] == "takes" else 0
+
+
 def _action(snap: Snapshot, c: Candidate | None, o: Outcome) -> Action:
     if c is None:
         return Action("hold", (snap.ball_x, snap.ball_y), 0.0, snap.body, 0, o.success, o.score,
