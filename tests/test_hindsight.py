@@ -203,3 +203,80 @@ def test_report_bad_input_exits_2(tmp_path: Path, capsys: pytest.CaptureFixture[
     report = load_script("hindsight_report")
     assert report.main([str(tmp_path / "absent")]) == 2
     assert "absent" in capsys.readouterr().err
+
+
+def test_candidate_for_a_shot_aims_where_the_ball_crosses_their_goal_line() -> None:
+    f = _show({("l", 9): (40.0, -6.0, 0.0)}, (40.5, -6.0, 0.0, 0.0))
+    snap = snapshot_at(f, R.slot_index("l", 9), {}, [False] * R.N_SLOTS)
+    c = hs.candidate_for(snap, "shoot", 0, 2.4, 1.0, 0.94)
+    assert c is not None and c.kind == "shoot" and c.tx == 52.5
+    assert c.ty == pytest.approx(-6.0 + 12.0 * 1.0 / 2.4)  # 12 m to the line, 1 m across per 2.4 m along
+    assert c.speed == pytest.approx(math.hypot(2.4, 1.0))
+    assert hs.candidate_for(snap, "shoot", 0, -2.0, 1.0, 0.94) is None  # away from their goal
+
+
+def _frames(n: int, **changes: tuple[int, object]) -> dict[int, R.ShowFrame]:
+    """Shows 100..100+n of an empty pitch with the right goalie at (51, 0); ``changes`` name a field and
+    (first cycle, value) it has from then on: score_l, playmode, catch (the goalie's catch count)."""
+    out = {}
+    for t in range(100, 101 + n):
+        f = _show({("r", 1): (51.0, 0.0, 180.0)}, (40.0, 0.0, 0.0, 0.0))
+        f.time = t
+        for name, (since, value) in changes.items():
+            if t < since:
+                continue
+            if name == "catch":
+                f.ints[R.slot_index("r", 1), R.C_CATCH] = value
+                f.ints[R.slot_index("r", 1), R.T_STATE] |= R.STATE_CATCH
+            else:
+                setattr(f, name, value)
+        out[t] = f
+    return out
+
+
+@pytest.mark.parametrize(("changes", "outcome"), [
+    ({"score_l": (108, 1), "playmode": (108, "goal_l_1")}, "goal"),
+    ({"catch": (106, 1), "playmode": (107, "free_kick_r")}, "caught"),
+    ({"playmode": (110, "goal_kick_r")}, "out"),
+    ({}, "on"),
+    ({"playmode": (140, "goal_kick_r")}, "on"),  # a stoppage later than STOP_WITHIN is not the shot's
+])
+def test_shot_outcome(changes: dict, outcome: str) -> None:
+    assert hs.shot_outcome(_frames(80, **changes), 100, "l") == outcome
+
+
+def test_a_right_side_shot_counts_the_left_goalie_and_score() -> None:
+    frames = _frames(40, score_l=(108, 1))
+    assert hs.shot_outcome(frames, 100, "r") == "on"  # the left side's goal is not the right side's
+
+
+def test_match_shot_hindsight_on_the_reference_half(shared_dir: Path, tmp_path: Path) -> None:
+    """Decision lines written for HELIOS_B's on-target shots of the reference half (the right side; the
+    shots and their goals as team.replay.shots finds them on its own): each is found as a final kick, a goal
+    exactly when the shot module says so, with a true-field P(goal); the report's table counts them."""
+    from team.replay.shots import match_shots
+
+    contacts, _, _ = _reference_dir(shared_dir, tmp_path)
+    shots = [s for s in match_shots(tmp_path / "helios-vs-helios-synch-half.rcg.gz") if s.team == "HELIOS_B"]
+    kicks = {(c.unum, c.time): c.text for c in contacts
+             if c.team == "HELIOS_B" and c.text.startswith("(kick")}
+    lines: dict[int, list[str]] = {}
+    want = []
+    for s in shots:
+        unum = next((u for (u, t) in kicks if t == s.time), None)
+        assert unum is not None, s
+        lines.setdefault(unum, []).append(HEADER.replace("HELIOS_A", "HELIOS_B") + AGENT_FMT % (
+            "play_on", unum, 40.0, 0.0, "shoot", kicks[unum, s.time], "shot crosses the line in 8", 0.6))
+        want.append(s.goal)
+    for unum, ls in lines.items():
+        (tmp_path / f"HELIOS_B-{unum}.log").write_text("\n".join(ls) + "\n")
+    rows = hs.match_shot_hindsight(tmp_path, "HELIOS_B")
+    assert len(shots) >= 3 and any(want)
+    assert len(rows) == len(shots) and all(r.final for r in rows)
+    assert sorted(r.outcome == "goal" for r in rows) == sorted(want)
+    assert all(r.logged == pytest.approx(0.6) and r.speed > 1.0 for r in rows)
+    assert sum(math.isfinite(r.actual) and math.isfinite(r.planned) for r in rows) >= 2
+    assert all(0.0 <= r.actual <= 1.0 for r in rows if math.isfinite(r.actual))
+    out = load_script("hindsight_report").format_shots(rows).splitlines()
+    assert out[0].startswith(f"shots: {len(rows)} final kicks (0 first kicks")
+    assert f"goal {sum(want)}," in out[0]

@@ -30,13 +30,31 @@ from team.replay import rcg as R
 from team.replay.reference import log_types, note_goalies, snapshot_at
 from team.tactics.candidates import Candidate
 from team.tactics.decide import evaluate_candidate, reason_receiver
+from team.tactics.evaluate import HALF_L
 from team.tactics.reach import skill_intercept
 from team.tactics.snapshot import Snapshot
 
 KINDS = ("pass", "through", "clear")  # kicks to a point or a receiver; dribbles and shots are valued apart
+SHOT_OUTCOMES = ("goal", "caught", "out", "on")  # what followed a shot (shot_outcome)
+GOAL_WITHIN = 60  # cycles after a shot in which our goal counts as its goal (team.replay.shots' window)
+STOP_WITHIN = 30  # cycles after a shot in which a catch or a stoppage counts as its end
 SEEN_CYCLES = 3
 VISIBLE_DISTANCE = 3.0  # server visible_distance: a player this near is seen whatever the view
 MIN_SPEED = 0.3  # m/cycle: slower "kicks" (a stop, a tap) are not passes
+
+
+@dataclass(frozen=True)
+class ShotHindsight:
+    """One shot decision of ours: the logged P(goal), the true-field P(goal) of the planned and of the actual
+    kick (NaN when not rebuilt), the ball's first speed, what followed (SHOT_OUTCOMES) and whether it was
+    the shot's final kick (not the first of a multi-kick shot: the shooter did not kick again at once)."""
+
+    logged: float
+    planned: float
+    actual: float
+    speed: float
+    outcome: str
+    final: bool
 
 
 @dataclass(frozen=True)
@@ -57,11 +75,17 @@ class Hindsight:
 def candidate_for(snap: Snapshot, kind: str, receiver: int, vx: float, vy: float,
                   decay: float) -> Candidate | None:
     """The candidate of a kick whose first ball velocity (team frame) was (vx, vy): aimed at where the ball
-    would stop; None when it is too slow or the receiver of a pass is not on the pitch."""
+    would stop (a shot: where it crosses their goal line); None when it is too slow, a shot does not go
+    towards their goal line, or the receiver of a pass is not on the pitch."""
     speed = math.hypot(vx, vy)
     if speed < MIN_SPEED:
         return None
     ux, uy = vx / speed, vy / speed
+    if kind == "shoot":
+        if ux <= 0.0:
+            return None
+        gy = snap.ball_y + uy / ux * (HALF_L - snap.ball_x)
+        return Candidate("shoot", HALF_L, gy, speed, ux, uy, 0)
     mate = next((i for i, t in enumerate(snap.teammates) if t.unum == receiver), -1)
     if kind != "clear" and mate < 0:
         return None
@@ -136,6 +160,40 @@ class MatchShows:
                 seen = seen_before(window, slot, R.slot_index(*taker))
         return Hindsight(kind, logged, planned, actual, kept, received, seen)
 
+    def shot(self, side: str, unum: int, time: int, command: str, logged: float,
+             final: bool) -> ShotHindsight:
+        """The ShotHindsight of our shot `command` at cycle `time` by (side, unum)."""
+        h = self.hindsight(side, unum, time, "shoot", 0, command, logged, False, None)
+        after = self.by_time.get(time + 1)
+        speed = math.nan if after is None else math.hypot(after.ball[2], after.ball[3]) / self.decay
+        outcome = shot_outcome(self.by_time, time, side)
+        return ShotHindsight(logged, h.planned, h.actual, speed, outcome, final)
+
+
+def shot_outcome(by_time: dict[int, R.ShowFrame], time: int, side: str) -> str:
+    """What followed a shot by `side` at cycle `time`: "goal" (that side scored within GOAL_WITHIN cycles),
+    "caught" (the other side's goalie caught the ball within STOP_WITHIN), "out" (any other stoppage
+    within STOP_WITHIN) or "on" (play went on: blocked, or missed and played on)."""
+    f0 = by_time.get(time)
+    if f0 is None:
+        return "on"
+    ours = (lambda f: f.score_l) if side == "l" else (lambda f: f.score_r)
+    score = ours(f0)
+    later = (by_time.get(t) for t in range(time + 1, time + GOAL_WITHIN))
+    if any(f is not None and ours(f) > score for f in later):
+        return "goal"
+    keeper = R.slot_index("r" if side == "l" else "l", 1)
+    catches = int(f0.ints[keeper, R.C_CATCH])
+    for t in range(time + 1, time + STOP_WITHIN):
+        f = by_time.get(t)
+        if f is None:
+            continue
+        if int(f.ints[keeper, R.C_CATCH]) > catches and int(f.ints[keeper, R.T_STATE]) & R.STATE_CATCH:
+            return "caught"
+        if f.playmode != "play_on":
+            return "out"
+    return "on"
+
 
 def match_hindsight(directory: str | Path, team: str = "DelaunayFC",
                     kinds: Iterable[str] = KINDS) -> list[Hindsight]:
@@ -157,4 +215,33 @@ def match_hindsight(directory: str | Path, team: str = "DelaunayFC",
         taker = None if s.kept else (other, s.next_unum)
         out.append(shows.hindsight(side, s.unum, s.time, s.kind, recv, s.command, s.p, s.kept, taker,
                                    s.kept and recv > 0 and s.next_unum == recv))
+    return out
+
+
+def match_shot_hindsight(directory: str | Path, team: str = "DelaunayFC") -> list[ShotHindsight]:
+    """ShotHindsight of every shot decision of `team` in one match directory whose kick the rcl has (the
+    decisions matched to kicks as team.replay.outcomes matches them; unlike its samples, shots that ended
+    play count here: a goal and a catch are what a shot is for and against)."""
+    d = Path(directory)
+    if not d.is_dir():
+        raise ValueError(f"{d}: no such directory")
+    shows = MatchShows(oc.game_log_of(d))
+    fc = shows.collector
+    if team not in (fc.left, fc.right):
+        raise ValueError(f"{d}: team {team!r} is not in this game (left {fc.left!r}, right {fc.right!r})")
+    side = "l" if fc.left == team else "r"
+    contacts = oc.read_contacts(oc.one_file(d, oc.COMMAND_LOGS, ".rcl"))
+    kicks: dict[int, list[tuple[int, str]]] = {}
+    for c in contacts:
+        if c.team == team and c.text.startswith("(kick"):
+            kicks.setdefault(c.unum, []).append((c.time, c.text))
+    out = []
+    for unum, path in sorted(oc.player_logs(d, team).items()):
+        own = [t for t, _ in kicks.get(unum, [])]
+        decisions = [x for x in oc.read_decisions(path) if oc.is_kick_decision(x)]
+        for dec, t in oc.match_decisions(decisions, kicks.get(unum, [])):
+            if dec.kind != "shoot" or t is None:
+                continue
+            final = not any(t < u <= t + oc.MULTI_KICK_GAP for u in own)
+            out.append(shows.shot(side, unum, t, dec.command, dec.p, final))
     return out
