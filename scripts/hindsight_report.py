@@ -27,10 +27,12 @@ from team.replay.hindsight import (  # noqa: E402
     SEEN_CYCLES,
     SHOT_OUTCOMES,
     Hindsight,
+    MatchShows,
     ShotHindsight,
     match_hindsight,
     match_shot_hindsight,
 )
+from team.replay.outcomes import game_log_of  # noqa: E402
 from team.replay.report_cli import ReportError, reading, report_parser, run_report  # noqa: E402
 
 
@@ -93,8 +95,11 @@ def main(argv: list[str] | None = None) -> int:
         rows: list[Hindsight] = []
         shots: list[ShotHindsight] = []
         for d in reading(args.dirs):
-            rows.extend(match_hindsight(d, args.team))
-            shots.extend(match_shot_hindsight(d, args.team))
+            if not Path(d).is_dir():
+                raise ReportError(f"{d}: no such directory")
+            shows = MatchShows(game_log_of(d))  # one read of the game log for both tables
+            rows.extend(match_hindsight(d, args.team, shows=shows))
+            shots.extend(match_shot_hindsight(d, args.team, shows=shows))
         if not rows:
             raise ReportError(f"no matched passes, through passes or clears of {args.team} in "
                               f"{' '.join(args.dirs)}")

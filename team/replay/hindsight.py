@@ -28,6 +28,7 @@ from team.geometry import RAD, normalize_angle
 from team.replay import outcomes as oc
 from team.replay import rcg as R
 from team.replay.reference import log_types, note_goalies, snapshot_at
+from team.replay.shots import GOAL_WITHIN
 from team.tactics.candidates import Candidate
 from team.tactics.decide import evaluate_candidate, reason_receiver
 from team.tactics.evaluate import HALF_L
@@ -36,7 +37,6 @@ from team.tactics.snapshot import Snapshot
 
 KINDS = ("pass", "through", "clear")  # kicks to a point or a receiver; dribbles and shots are valued apart
 SHOT_OUTCOMES = ("goal", "caught", "out", "on")  # what followed a shot (shot_outcome)
-GOAL_WITHIN = 60  # cycles after a shot in which our goal counts as its goal (team.replay.shots' window)
 STOP_WITHIN = 30  # cycles after a shot in which a catch or a stoppage counts as its end
 SEEN_CYCLES = 3
 VISIBLE_DISTANCE = 3.0  # server visible_distance: a player this near is seen whatever the view
@@ -195,14 +195,15 @@ def shot_outcome(by_time: dict[int, R.ShowFrame], time: int, side: str) -> str:
     return "on"
 
 
-def match_hindsight(directory: str | Path, team: str = "DelaunayFC",
-                    kinds: Iterable[str] = KINDS) -> list[Hindsight]:
-    """Hindsight of every matched kick decision of `kinds` in one match directory (see outcomes)."""
+def match_hindsight(directory: str | Path, team: str = "DelaunayFC", kinds: Iterable[str] = KINDS,
+                    shows: MatchShows | None = None) -> list[Hindsight]:
+    """Hindsight of every matched kick decision of `kinds` in one match directory (see outcomes); `shows`:
+    its game log read already (MatchShows), for a caller that also wants its shots."""
     d = Path(directory)
     want = set(kinds)
     if not d.is_dir():
         raise ValueError(f"{d}: no such directory")
-    shows = MatchShows(oc.game_log_of(d))
+    shows = shows or MatchShows(oc.game_log_of(d))
     fc = shows.collector
     res = oc.match_directory(d, team, (fc.frames, fc.left, fc.right))
     side = "l" if fc.left == team else "r"
@@ -218,23 +219,20 @@ def match_hindsight(directory: str | Path, team: str = "DelaunayFC",
     return out
 
 
-def match_shot_hindsight(directory: str | Path, team: str = "DelaunayFC") -> list[ShotHindsight]:
+def match_shot_hindsight(directory: str | Path, team: str = "DelaunayFC",
+                         shows: MatchShows | None = None) -> list[ShotHindsight]:
     """ShotHindsight of every shot decision of `team` in one match directory whose kick the rcl has (the
     decisions matched to kicks as team.replay.outcomes matches them; unlike its samples, shots that ended
-    play count here: a goal and a catch are what a shot is for and against)."""
+    play count here: a goal and a catch are what a shot is for and against); `shows` as match_hindsight's."""
     d = Path(directory)
     if not d.is_dir():
         raise ValueError(f"{d}: no such directory")
-    shows = MatchShows(oc.game_log_of(d))
+    shows = shows or MatchShows(oc.game_log_of(d))
     fc = shows.collector
     if team not in (fc.left, fc.right):
         raise ValueError(f"{d}: team {team!r} is not in this game (left {fc.left!r}, right {fc.right!r})")
     side = "l" if fc.left == team else "r"
-    contacts = oc.read_contacts(oc.one_file(d, oc.COMMAND_LOGS, ".rcl"))
-    kicks: dict[int, list[tuple[int, str]]] = {}
-    for c in contacts:
-        if c.team == team and c.text.startswith("(kick"):
-            kicks.setdefault(c.unum, []).append((c.time, c.text))
+    kicks = oc.kicks_by_unum(oc.read_contacts(oc.one_file(d, oc.COMMAND_LOGS, ".rcl")), team)
     out = []
     for unum, path in sorted(oc.player_logs(d, team).items()):
         own = [t for t, _ in kicks.get(unum, [])]

@@ -460,6 +460,15 @@ def read_contacts(rcl_path: Path) -> list[Command]:
     return out
 
 
+def kicks_by_unum(contacts: Iterable[Command], team: str) -> dict[int, list[tuple[int, str]]]:
+    """`team`'s kick commands as (cycle, text) per player, in file order: what match_decisions matches."""
+    kicks: dict[int, list[tuple[int, str]]] = {}
+    for c in contacts:
+        if c.team == team and c.text.startswith("(kick"):
+            kicks.setdefault(c.unum, []).append((c.time, c.text))
+    return kicks
+
+
 def read_decisions(path: Path) -> list[Decision]:
     """The decision lines of one player log."""
     with path.open(encoding="utf-8", errors="replace") as fh:
@@ -488,10 +497,7 @@ def match_directory(directory: str | Path, team: str = "DelaunayFC",
     sides = {n: s for n, s in ((left, "l"), (right, "r")) if n is not None}
     contacts = read_contacts(rcl)
     touches = find_touches(contacts, frames, sides)
-    kicks: dict[int, list[tuple[int, str]]] = {}
-    for c in contacts:
-        if c.team == team and c.text.startswith("(kick"):
-            kicks.setdefault(c.unum, []).append((c.time, c.text))
+    kicks = kicks_by_unum(contacts, team)
     result = MatchResult()
     for unum, ds in decisions.items():
         matched = match_decisions([x for x in ds if is_kick_decision(x)], kicks.get(unum, []))
