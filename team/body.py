@@ -63,8 +63,9 @@ _TYPE_FIELDS = (
 )
 
 
-def _get(obj: Any, name: str, default: float) -> float:
-    """Attribute or mapping entry `name` of obj as float, else default."""
+def param_value(obj: Any, name: str, default: float) -> float:
+    """Attribute or mapping entry `name` of a params object (PlayerType, ServerParams, dict) as float, else
+    default: the skills read their constants from whichever form the caller has."""
     if obj is None:
         return default
     v = obj.get(name, default) if isinstance(obj, dict) else getattr(obj, name, default)
@@ -76,12 +77,12 @@ def body_params_from(server: Any = None, ptype: Any = None) -> BodyParams:
     d = BodyParams()._asdict()
     for k in d:
         if k not in _TYPE_FIELDS:
-            d[k] = _get(server, k, d[k])
+            d[k] = param_value(server, k, d[k])
     for k in _TYPE_FIELDS:
-        d[k] = _get(ptype, k, _get(server, k, d[k]))
+        d[k] = param_value(ptype, k, param_value(server, k, d[k]))
     # server-param names that differ from the BodyParams fields
-    d["player_accel_max"] = _get(server, "player_accel_max", d["player_accel_max"])
-    d["max_moment"] = _get(server, "maxmoment", d["max_moment"])
+    d["player_accel_max"] = param_value(server, "player_accel_max", d["player_accel_max"])
+    d["max_moment"] = param_value(server, "maxmoment", d["max_moment"])
     return BodyParams(**d)
 
 

@@ -22,6 +22,7 @@ import math
 from collections.abc import Callable, Iterable, Sequence
 from typing import Any, NamedTuple
 
+from team.body import param_value
 from team.geometry import DEG, RAD
 
 MAX_CYCLE = 100  # search horizon (the ball has lost 99.8% of its speed by then)
@@ -57,30 +58,22 @@ class BallTable(NamedTuple):
     power: tuple[float, ...]  # d^n
 
 
-def _attr(obj: Any, name: str, default: float) -> float:
-    """Attribute or mapping entry of a params object, else default."""
-    if obj is None:
-        return default
-    v = obj.get(name, default) if isinstance(obj, dict) else getattr(obj, name, default)
-    return float(v)
-
-
 def build_move_model(ptype: Any = None, effort: float | None = None, server: Any = None,
                      horizon: int = MAX_CYCLE) -> MoveModel:
     """MoveModel from a PlayerType / BodyParams / dict (None -> default type 0) and an optional effort."""
-    dpr = _attr(ptype, "dash_power_rate", 0.006)
-    eff = _attr(ptype, "effort_max", 1.0) if effort is None else float(effort)
-    decay = _attr(ptype, "player_decay", 0.4)
-    vmax = _attr(ptype, "player_speed_max", 1.05)
-    inertia = _attr(ptype, "inertia_moment", 5.0)
-    size = _attr(ptype, "player_size", 0.3)
-    margin = _attr(ptype, "kickable_margin", 0.7)
-    ball_size = _attr(ptype, "ball_size", _attr(server, "ball_size", 0.085))
-    max_power = _attr(ptype, "max_dash_power", _attr(server, "max_dash_power", 100.0))
-    accel_max = _attr(server, "player_accel_max", _attr(ptype, "player_accel_max", 1.0))
-    max_moment = _attr(server, "maxmoment", _attr(ptype, "max_moment", 180.0))
-    side = _attr(server, "side_dash_rate", _attr(ptype, "side_dash_rate", 0.4))
-    back = _attr(server, "back_dash_rate", _attr(ptype, "back_dash_rate", 0.7))
+    dpr = param_value(ptype, "dash_power_rate", 0.006)
+    eff = param_value(ptype, "effort_max", 1.0) if effort is None else float(effort)
+    decay = param_value(ptype, "player_decay", 0.4)
+    vmax = param_value(ptype, "player_speed_max", 1.05)
+    inertia = param_value(ptype, "inertia_moment", 5.0)
+    size = param_value(ptype, "player_size", 0.3)
+    margin = param_value(ptype, "kickable_margin", 0.7)
+    ball_size = param_value(ptype, "ball_size", param_value(server, "ball_size", 0.085))
+    max_power = param_value(ptype, "max_dash_power", param_value(server, "max_dash_power", 100.0))
+    accel_max = param_value(server, "player_accel_max", param_value(ptype, "player_accel_max", 1.0))
+    max_moment = param_value(server, "maxmoment", param_value(ptype, "max_moment", 180.0))
+    side = param_value(server, "side_dash_rate", param_value(ptype, "side_dash_rate", 0.4))
+    back = param_value(server, "back_dash_rate", param_value(ptype, "back_dash_rate", 0.7))
     a = min(max_power * dpr * eff, accel_max, vmax * (1.0 - decay))
     reach = [0.0]
     coast = [0.0]

@@ -23,6 +23,7 @@ from typing import Any, NamedTuple
 
 import numpy as np
 
+from team.body import param_value
 from team.geometry import DEG, RAD
 
 BALL_ACCEL_MAX = 2.7
@@ -82,27 +83,20 @@ class KickPlan(NamedTuple):
         return len(self.kicks)
 
 
-def _attr(obj: Any, name: str, default: float) -> float:
-    if obj is None:
-        return default
-    v = obj.get(name, default) if isinstance(obj, dict) else getattr(obj, name, default)
-    return float(v)
-
-
 def kick_params(ptype: Any = None, server: Any = None) -> KickParams:
     """KickParams from a PlayerType / BodyParams / dict and ServerParams (missing values: v19 defaults)."""
     if isinstance(ptype, KickParams):
         return ptype
     return KickParams(
-        player_size=_attr(ptype, "player_size", _attr(server, "player_size", 0.3)),
-        ball_size=_attr(ptype, "ball_size", _attr(server, "ball_size", 0.085)),
-        kickable_margin=_attr(ptype, "kickable_margin", _attr(server, "kickable_margin", 0.7)),
-        kick_power_rate=_attr(ptype, "kick_power_rate", _attr(server, "kick_power_rate", 0.027)),
-        ball_decay=_attr(server, "ball_decay", _attr(ptype, "ball_decay", 0.94)),
-        player_decay=_attr(ptype, "player_decay", _attr(server, "player_decay", 0.4)),
-        max_power=_attr(server, "maxpower", 100.0),
-        accel_max=_attr(server, "ball_accel_max", BALL_ACCEL_MAX),
-        speed_max=_attr(server, "ball_speed_max", BALL_SPEED_MAX),
+        player_size=param_value(ptype, "player_size", param_value(server, "player_size", 0.3)),
+        ball_size=param_value(ptype, "ball_size", param_value(server, "ball_size", 0.085)),
+        kickable_margin=param_value(ptype, "kickable_margin", param_value(server, "kickable_margin", 0.7)),
+        kick_power_rate=param_value(ptype, "kick_power_rate", param_value(server, "kick_power_rate", 0.027)),
+        ball_decay=param_value(server, "ball_decay", param_value(ptype, "ball_decay", 0.94)),
+        player_decay=param_value(ptype, "player_decay", param_value(server, "player_decay", 0.4)),
+        max_power=param_value(server, "maxpower", 100.0),
+        accel_max=param_value(server, "ball_accel_max", BALL_ACCEL_MAX),
+        speed_max=param_value(server, "ball_speed_max", BALL_SPEED_MAX),
     )
 
 
