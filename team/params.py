@@ -10,7 +10,7 @@ from __future__ import annotations
 import dataclasses
 from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, field
-from typing import Any, Self
+from typing import Any, Self, TypeVar
 
 from team.messages import PlayerParamMsg, PlayerTypeMsg, ServerParamMsg
 
@@ -39,6 +39,18 @@ def _coerce(kind: str, name: str, value: Value, where: str) -> Value:
     elif kind == "str" and isinstance(value, str):
         return value
     raise ParamError(f"{where}: parameter {name} = {value!r} is not a {kind}")
+
+
+T = TypeVar("T")
+
+
+def _last(messages: Iterable[object], kind: type[T]) -> T | None:
+    """The last message of type `kind` among `messages` (the server may resend its parameters)."""
+    found = None
+    for msg in messages:
+        if isinstance(msg, kind):
+            found = msg
+    return found
 
 
 def _build(cls: type, values: Mapping[str, Value], where: str, **fixed: Any) -> Any:
@@ -283,10 +295,7 @@ class ServerParams:
     @classmethod
     def from_messages(cls, messages: Iterable[object]) -> Self:
         """From the last ServerParamMsg among ``messages``; defaults when there is none."""
-        found = None
-        for msg in messages:
-            if isinstance(msg, ServerParamMsg):
-                found = msg
+        found = _last(messages, ServerParamMsg)
         return cls() if found is None else cls.from_message(found)
 
 
@@ -333,10 +342,7 @@ class PlayerParams:
     @classmethod
     def from_messages(cls, messages: Iterable[object]) -> Self:
         """From the last PlayerParamMsg among ``messages``; defaults when there is none."""
-        found = None
-        for msg in messages:
-            if isinstance(msg, PlayerParamMsg):
-                found = msg
+        found = _last(messages, PlayerParamMsg)
         return cls() if found is None else cls.from_message(found)
 
 
