@@ -328,7 +328,8 @@ def build_parser() -> argparse.ArgumentParser:
         default=180.0,
         help="seconds for the players to start up (default 180; a loaded machine needs > 60)",
     )
-    s.add_argument("--connect-timeout", type=float, default=10.0, help="seconds for each player to connect")
+    s.add_argument("--connect-timeout", type=float, default=10.0,
+                   help="seconds for the server to answer the launcher's probe and each player to connect")
     s.add_argument("--coach", action=argparse.BooleanOptionalAction, default=True,
                    help="start the online coach that sets the player types (default: on)")  # fmt: skip
     s.add_argument("--coach-port", type=int, default=None,
@@ -354,6 +355,13 @@ def main(argv: list[str] | None = None) -> int:
 
     if not TEAM_NAME_RE.match(args.team):
         print(f"team start: --team {args.team!r} is not 1-15 characters of [A-Za-z0-9_+-]", file=sys.stderr)
+        return 2
+    from team.connection import ServerError, probe
+
+    try:
+        probe(args.host, args.port, args.connect_timeout)
+    except ServerError as exc:
+        print(f"team start: {exc}", file=sys.stderr)
         return 2
     return run_team(args)
 

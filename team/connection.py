@@ -40,6 +40,40 @@ class ServerError(ConnectionError):
     """The server refused us, never answered, or sent something unusable; one-line message."""
 
 
+PROBE = "(probe)"  # no command: rcssserver answers (error unknown_command) and makes no client of it
+
+
+def probe(host: str, port: int, timeout: float = 5.0) -> None:
+    """Return once anything answers a datagram at host:port, else ServerError: the launcher checks this before
+    it starts eleven players that would each wait for a server that is not there."""
+    where = f"{host}:{port}"
+    try:
+        ip = socket.gethostbyname(host)
+    except OSError as exc:
+        raise ServerError(f"cannot resolve rcssserver host {host!r}: {exc.strerror or exc}") from None
+    deadline = time.monotonic() + timeout
+    refused = False
+    with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as sock:
+        sock.bind(("127.0.0.1", 0))
+        while (left := deadline - time.monotonic()) > 0:
+            try:
+                sock.sendto(PROBE.encode() + b"\x00", (ip, port))
+                sock.settimeout(min(left, 0.5))
+                _, addr = sock.recvfrom(BUFFER)
+            except TimeoutError:
+                continue
+            except ConnectionRefusedError:  # ICMP port unreachable: nothing listens there (yet)
+                refused = True
+                time.sleep(min(0.2, max(0.0, deadline - time.monotonic())))
+                continue
+            except OSError as exc:
+                raise ServerError(f"cannot send to rcssserver at {where}: {exc.strerror or exc}") from None
+            if addr[0] == ip:
+                return
+    why = "port unreachable" if refused else f"waited {timeout:g} s"
+    raise ServerError(f"no rcssserver answering at {where} ({why})")
+
+
 class Connection:
     """One player's socket. ``connect()`` joins, then ``send``/``recv`` talk to the per-client port.
 

@@ -11,7 +11,7 @@ from pathlib import Path
 import pytest
 
 from team import messages as m
-from team.connection import Connection, ServerError
+from team.connection import PROBE, Connection, ServerError, probe
 from team.parse import parse
 from team.server import LocalServer, free_udp_port_block
 
@@ -186,6 +186,24 @@ def test_nothing_listening_is_reported():
         conn.connect()
 
 
+def test_probe_returns_on_any_answer_and_names_the_address_when_none_comes(fake):
+    """The launcher's check (team.connection.probe): the server's error reply to a non-command is an answer;
+    a silent port and a port nobody listens on are one ServerError naming host:port, after the timeout."""
+    srv = fake(reply="(error unknown_command)")
+    probe("127.0.0.1", srv.port, timeout=2.0)
+    assert srv.init_datagrams == [PROBE.encode() + b"\x00"]
+    silent = fake(reply=None)
+    t0 = time.monotonic()
+    with pytest.raises(ServerError, match=rf"no rcssserver answering at 127\.0\.0\.1:{silent.port} "):
+        probe("127.0.0.1", silent.port, timeout=0.4)
+    assert 0.35 < time.monotonic() - t0 < 2.0
+    port = free_udp_port_block(1)
+    with pytest.raises(ServerError, match=rf"no rcssserver answering at 127\.0\.0\.1:{port} "):
+        probe("127.0.0.1", port, timeout=0.4)
+    with pytest.raises(ServerError, match="cannot resolve rcssserver host 'no-such-host\\.invalid'"):
+        probe("no-such-host.invalid", port, timeout=0.4)
+
+
 def test_reconnect_and_unusable_replies(fake):
     srv = fake(reply="(reconnect l play_on)", burst=[])
     with Connection("127.0.0.1", srv.port, "PyTeam", timeout=2) as conn:
@@ -277,6 +295,18 @@ def test_live_connect_params_and_bye(live_server):
     # rcssserver 19 writes its config files to "~/.rcssserver" taken literally, i.e. under its cwd (or HOME):
     # either way inside the scratch directory
     assert list(workdir.glob("~/.rcssserver/*.conf")) or list(workdir.glob(".rcssserver/*.conf"))
+
+
+@pytest.mark.live
+def test_live_probe_answers_and_leaves_no_client(live_server):
+    """rcssserver answers the probe (from a port of its own) and takes no client for it: the next init is
+    still player 1 of team l."""
+    port, _, _ = live_server
+    probe("127.0.0.1", port, timeout=5.0)
+    with Connection("127.0.0.1", port, "Probed", timeout=5) as conn:
+        reply = conn.connect()
+        assert (reply.side, reply.unum) == ("l", 1)
+        conn.bye()
 
 
 @pytest.mark.live

@@ -88,6 +88,8 @@ def test_no_server_is_reported_in_one_line(tmp_path: Path, log_dir: bool) -> Non
     assert team.returncode == 2
     assert err.strip().count("\n") == 0 and f"no rcssserver answering at 127.0.0.1:{port}" in err, err
     assert processes_mentioning(f"--port {port} ") == []
+    # the launcher probed the port first and started no player (no player's .err file was written)
+    assert not list(tmp_path.glob("logs-Nobody/*.err"))
 
 
 def legal_kick_off_target(x: float, y: float, kicking: bool) -> tuple[float, float]:
