@@ -18,6 +18,9 @@ from team.match import run_match
 from team.server import LocalServer, free_udp_port_block, server_args
 
 pytestmark = pytest.mark.live
+# the launcher's own limit for eleven players to start (--start-timeout, 180 s) plus their connection: beside
+# three benches the second launch's start-up passed 90 s
+STARTUP = 200.0
 
 
 def launch(port: int, team: str, tmp: Path, fdir: Path, log_dir: bool = True) -> subprocess.Popen:
@@ -52,14 +55,14 @@ def test_eleven_connect_in_order_errors_are_one_line_and_stop_is_clean(
     with LocalServer(rcssserver, args, port, str(tmp_path)) as server:
         team = launch(port, "DelaunayFC", tmp_path, fdir)
         try:
-            line = wait_line(team, r"11 players connected", 90)
+            line = wait_line(team, r"11 players connected", STARTUP)
             assert "side l" in line
             out = Path(server.output_path).read_text()
             unums = [int(u) for u in re.findall(r"player \(DelaunayFC (\d+)\) connected", out)]
             assert unums == list(range(1, 12))
             # a second team of the same name: its goalie is refused -> one line, status 2
             dup = launch(port, "DelaunayFC", tmp_path, fdir)
-            _, err = dup.communicate(timeout=90)
+            _, err = dup.communicate(timeout=STARTUP)
             assert dup.returncode == 2
             assert err.strip().count("\n") == 0 and "no_more_player_or_goalie" in err, err
             # nobody of the first team got an error from the server
