@@ -76,8 +76,11 @@ def test_eleven_connect_in_order_errors_are_one_line_and_stop_is_clean(
                 team.kill()
         time.sleep(0.5)
         assert processes_mentioning(str(tmp_path / "logs-DelaunayFC")) == []
+    # every player said goodbye: the server prints each disconnect at once, while its rcl has the commands of
+    # a cycle only once it logs that cycle (a bye after the stopped synch server's last cycle was missing)
+    left = re.findall(r"A player disconnected : \(DelaunayFC (\d+)\)", Path(server.output_path).read_text())
+    assert sorted(int(u) for u in left) == list(range(1, 12)), left
     rcl = next(logs.glob("*.rcl")).read_text()
-    assert len(re.findall(r"Recv DelaunayFC_\d+: \(bye\)", rcl)) == 11  # every player said goodbye
     assert re.search(r"Recv DelaunayFC_1: \(init DelaunayFC \(version 19\) \(goalie\)\)", rcl)
 
 
