@@ -173,14 +173,14 @@ def cmd_picture(args: argparse.Namespace, strict: bool) -> int:
     import numpy as np
 
     from team.replay import pictures
-    from team.replay.rcg import read_rcg
+    from team.replay.rcg import read_rcg, side_sign
 
     game = read_rcg(args.rcg, strict=strict)
     frame = pictures.find_frame(game, args.cycle, args.stoppage)
     targets = None
     if args.formation:
         formation = _load_formation(args.formation)
-        sign = 1.0 if args.side == "l" else -1.0  # the formation works in the side's own frame
+        sign = side_sign(args.side)  # the formation works in the side's own frame
         targets = sign * np.asarray(formation.positions(sign * np.array(frame.ball[:2])), dtype=float)
     out = pictures.picture(frame, args.out, targets=targets, target_side=args.side)
     print(out)

@@ -90,7 +90,7 @@ def support_by_side(frames: Iterable[Frame], from_x: float = SUPPORT_FROM_X,
     for f, holder in ball_holders(frames):
         if f.playmode != "play_on" or holder is None:
             continue
-        sign = 1.0 if holder == "l" else -1.0
+        sign = side_sign(holder)
         bx, by = sign * f.ball[0], sign * f.ball[1]
         if bx <= from_x:
             continue

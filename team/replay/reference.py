@@ -62,6 +62,11 @@ def snapshot_at(f: R.ShowFrame, slot: int, types: dict, goalie: list[bool]) -> S
     right team is rotated)."""
     side = "l" if slot < 11 else "r"
     k = R.side_sign(side)
+    turn = 0.0 if side == "l" else 180.0
+
+    def own_angle(deg: float) -> float:  # a logged body angle in the side's frame, in [-180, 180)
+        return (deg + turn + 180.0) % 360.0 - 180.0
+
     fl = f.floats
     st = f.ints[:, R.T_STATE]
     mates, opps = [], []
@@ -69,12 +74,11 @@ def snapshot_at(f: R.ShowFrame, slot: int, types: dict, goalie: list[bool]) -> S
         if i == slot or st[i] == 0:
             continue
         s2, unum = R.slot_player(i)
-        pb = (float(fl[i, 4]) + (0.0 if side == "l" else 180.0) + 180.0) % 360.0 - 180.0
+        pb = own_angle(float(fl[i, 4]))
         p = PlayerInfo(unum, k * float(fl[i, 0]), k * float(fl[i, 1]), 1.0, k * float(fl[i, 2]),
                        k * float(fl[i, 3]), pb, goalie[i], int(f.ints[i, R.T_TYPE]))
         (mates if s2 == side else opps).append(p)
-    body = float(fl[slot, 4]) + (0.0 if side == "l" else 180.0)
-    body = (body + 180.0) % 360.0 - 180.0
+    body = own_angle(float(fl[slot, 4]))
     b = f.ball
     return Snapshot(x=k * float(fl[slot, 0]), y=k * float(fl[slot, 1]), vx=k * float(fl[slot, 2]),
                     vy=k * float(fl[slot, 3]), body=body, ball_x=k * b[0], ball_y=k * b[1],
@@ -189,7 +193,7 @@ def calibrate(rcg_path: str | Path, opp_delays: tuple[float, ...] = (0.0, 0.5, 1
             continue
         before, after = frames[kk.k - 1], frames[kk.k]
         snap = snapshot_at(before, kk.slot, types, goalie)
-        sign = 1.0 if kk.slot < 11 else -1.0
+        sign = R.side_sign(R.slot_player(kk.slot)[0])
         vx, vy = sign * after.ball[2] / decay, sign * after.ball[3] / decay
         v0 = math.hypot(vx, vy)
         if v0 < 0.3:

@@ -69,7 +69,7 @@ def possession_samples(frames: Mapping[int, Frame], team_side: str, horizon: int
     """The samples of one game (`team_side` 'l'/'r': the side whose possession counts as ``ours``)."""
     goals = goal_times(frames)
     g_t = np.array([t for t, _ in goals], dtype=float)
-    g_l = np.array([1.0 if s == "l" else -1.0 for _, s in goals])
+    g_l = np.array([side_sign(s) for _, s in goals])
     ours, xs, ys, diff = [], [], [], []
     for f, side in ball_holders(frames.values(), radius):
         if f.playmode != "play_on" or side is None:
