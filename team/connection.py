@@ -40,38 +40,53 @@ class ServerError(ConnectionError):
     """The server refused us, never answered, or sent something unusable; one-line message."""
 
 
+PROBE_INTERVAL = 0.5  # s between the probe's datagrams
+REFUSED_GRACE = 2.0  # s a refusing port is given (a server just started may not be bound yet)
 PROBE = "(probe)"  # no command: rcssserver answers (error unknown_command) and makes no client of it
 
 
 def probe(host: str, port: int, timeout: float = 5.0) -> None:
     """Return once anything answers a datagram at host:port, else ServerError: the launcher checks this before
-    it starts eleven players that would each wait for a server that is not there."""
+    it starts eleven players that would each wait for a server that is not there. A port that keeps refusing
+    (ICMP port unreachable) for REFUSED_GRACE is an error at once; a silent one only after `timeout`."""
     where = f"{host}:{port}"
     try:
         ip = socket.gethostbyname(host)
     except OSError as exc:
         raise ServerError(f"cannot resolve rcssserver host {host!r}: {exc.strerror or exc}") from None
-    deadline = time.monotonic() + timeout
-    refused = False
-    with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as sock:
+    start = time.monotonic()
+    deadline = start + timeout
+    refused_since: float | None = None
+    datagram = PROBE.encode() + b"\x00"
+    # the server answers from a port of its own, which a connected socket would drop: the answer comes to an
+    # unconnected one, and a connected twin hears the ICMP "port unreachable" that Linux reports only to
+    # connected UDP sockets
+    with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as sock, \
+            socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as scout:
         sock.bind(("127.0.0.1", 0))
+        scout.connect((ip, port))
         while (left := deadline - time.monotonic()) > 0:
             try:
-                sock.sendto(PROBE.encode() + b"\x00", (ip, port))
-                sock.settimeout(min(left, 0.5))
-                _, addr = sock.recvfrom(BUFFER)
-            except TimeoutError:
-                continue
-            except ConnectionRefusedError:  # ICMP port unreachable: nothing listens there (yet)
-                refused = True
-                time.sleep(min(0.2, max(0.0, deadline - time.monotonic())))
-                continue
+                sock.sendto(datagram, (ip, port))
+                scout.send(datagram)
+            except ConnectionRefusedError:  # the scout's last datagram was refused: nothing listens (yet)
+                now = time.monotonic()
+                refused_since = now if refused_since is None else refused_since
+                if now - refused_since >= min(REFUSED_GRACE, timeout):
+                    raise ServerError(f"no rcssserver answering at {where} (port unreachable: nothing "
+                                      "listens there)") from None
             except OSError as exc:
                 raise ServerError(f"cannot send to rcssserver at {where}: {exc.strerror or exc}") from None
+            try:
+                sock.settimeout(min(left, PROBE_INTERVAL))
+                _, addr = sock.recvfrom(BUFFER)
+            except (TimeoutError, ConnectionRefusedError):
+                continue
+            except OSError as exc:
+                raise ServerError(f"no answer from rcssserver at {where}: {exc.strerror or exc}") from None
             if addr[0] == ip:
                 return
-    why = "port unreachable" if refused else f"waited {timeout:g} s"
-    raise ServerError(f"no rcssserver answering at {where} ({why})")
+    raise ServerError(f"no rcssserver answering at {where} (waited {timeout:g} s)")
 
 
 class Connection:

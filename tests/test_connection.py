@@ -11,7 +11,7 @@ from pathlib import Path
 import pytest
 
 from team import messages as m
-from team.connection import PROBE, Connection, ServerError, probe
+from team.connection import PROBE, PROBE_INTERVAL, REFUSED_GRACE, Connection, ServerError, probe
 from team.parse import parse
 from team.server import LocalServer, free_udp_port_block
 
@@ -188,7 +188,7 @@ def test_nothing_listening_is_reported():
 
 def test_probe_returns_on_any_answer_and_names_the_address_when_none_comes(fake):
     """The launcher's check (team.connection.probe): the server's error reply to a non-command is an answer;
-    a silent port and a port nobody listens on are one ServerError naming host:port, after the timeout."""
+    a silent port is one ServerError naming host:port after the timeout, a port nobody listens on sooner."""
     srv = fake(reply="(error unknown_command)")
     probe("127.0.0.1", srv.port, timeout=2.0)
     assert srv.init_datagrams == [PROBE.encode() + b"\x00"]
@@ -197,9 +197,15 @@ def test_probe_returns_on_any_answer_and_names_the_address_when_none_comes(fake)
     with pytest.raises(ServerError, match=rf"no rcssserver answering at 127\.0\.0\.1:{silent.port} "):
         probe("127.0.0.1", silent.port, timeout=0.4)
     assert 0.35 < time.monotonic() - t0 < 2.0
+    # a port nobody listens on refuses (ICMP port unreachable): an error after REFUSED_GRACE, not the timeout
     port = free_udp_port_block(1)
+    t0 = time.monotonic()
+    refused = rf"no rcssserver answering at 127\.0\.0\.1:{port} \(port unreachable"
+    with pytest.raises(ServerError, match=refused):
+        probe("127.0.0.1", port, timeout=30.0)
+    assert time.monotonic() - t0 < REFUSED_GRACE + PROBE_INTERVAL + 1.0
     with pytest.raises(ServerError, match=rf"no rcssserver answering at 127\.0\.0\.1:{port} "):
-        probe("127.0.0.1", port, timeout=0.4)
+        probe("127.0.0.1", port, timeout=0.4)  # (a timeout shorter than the grace still ends it)
     with pytest.raises(ServerError, match="cannot resolve rcssserver host 'no-such-host\\.invalid'"):
         probe("no-such-host.invalid", port, timeout=0.4)
 
