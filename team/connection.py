@@ -54,8 +54,7 @@ def probe(host: str, port: int, timeout: float = 5.0) -> None:
         ip = socket.gethostbyname(host)
     except OSError as exc:
         raise ServerError(f"cannot resolve rcssserver host {host!r}: {exc.strerror or exc}") from None
-    start = time.monotonic()
-    deadline = start + timeout
+    deadline = time.monotonic() + timeout
     refused_since: float | None = None
     datagram = PROBE.encode() + b"\x00"
     # the server answers from a port of its own, which a connected socket would drop: the answer comes to an

@@ -303,3 +303,29 @@ def test_match_files_in_leaves_out_the_servers_incomplete_files(tmp_path: Path) 
     assert oc.match_files_in(tmp_path / "sub") == []
     with pytest.raises(ValueError, match=r"several \.rcg files"):
         oc.one_file(tmp_path, ("*.rcg", "*.rcg.gz"), ".rcg")
+
+
+@pytest.mark.parametrize(("opp_at", "kept"), [(101, False), (102, False), (103, True), (None, True)])
+def test_a_hold_is_lost_only_to_an_opponents_touch_within_its_cycles(opp_at: int | None, kept: bool) -> None:
+    """A hold (a stop kick) is valued for the HOLD_CYCLES after it: the holder's own next kick is no outcome
+    (with the next-touch rule every hold read as kept), an opponent's touch within them loses it, a later one
+    does not."""
+    from team.tactics.decide import HOLD_CYCLES
+
+    assert HOLD_CYCLES == 2.0  # (the cases below are written for it)
+    players = {100: {("l", 7): (0.5, 0.0)}, 101: {("l", 7): (0.5, 0.0)}}
+    contacts = [oc.Command(100, US, 7, KICK), oc.Command(101, US, 7, "(kick 20 0)")]
+    if opp_at is not None:
+        players.setdefault(opp_at, {})[("r", 3)] = (0.0, 0.5)
+        contacts.append(oc.Command(opp_at, THEM, 3, "(tackle 0)"))
+    frames = _frames(10, players)
+    r = _run("hold", sorted(contacts, key=lambda c: c.time), frames)
+    assert [(s.kind, s.kept) for s in r.samples] == [("hold", kept)]
+    if opp_at != 101:  # the next-touch rule, for any other kind: the holder's own kick at 101 keeps it
+        assert [s.kept for s in _run("dribble", sorted(contacts, key=lambda c: c.time), frames).samples] == [True]
+
+
+def test_a_hold_when_play_stops_within_its_cycles_is_skipped() -> None:
+    frames = _frames(10, {100: {("l", 7): (0.5, 0.0)}}, {102: "kick_in_r"})
+    r = _run("hold", [oc.Command(100, US, 7, KICK)], frames)
+    assert r.samples == [] and r.counts.mode_change == 1

@@ -2,8 +2,10 @@
 
 Each INFO line ``MODE UNUM at (X, Y): KIND -> CMD (REASON; p P)`` of team.agent is matched to the rcl
 command that carried it (cycle t); the outcome is who touches the ball next (kick/tackle/catch within
-:data:`TOUCH_RADIUS` of the ball). :func:`calibrate` compares the predicted p with the kept rate per kind
-and :func:`fit_shift` finds the margin shift (cycles) that best corrects p.
+:data:`TOUCH_RADIUS` of the ball), for a hold whether an opponent touches it within the cycles the hold is
+valued for (after a stop the next touch is nearly always the holder's own kick). :func:`calibrate` compares
+the predicted p with the kept rate per kind and :func:`fit_shift` finds the margin shift (cycles) that best
+corrects p.
 """
 
 from __future__ import annotations
@@ -19,6 +21,7 @@ import numpy as np
 
 from team.replay.rcg import ShowFrame, read_rcg, slot_player
 from team.replay.rcl import PLAYER, read_rcl
+from team.tactics.decide import HOLD_CYCLES
 
 log = logging.getLogger(__name__)
 
@@ -249,6 +252,15 @@ def outcomes(matched: Iterable[tuple[Decision, int | None]], touches: Sequence[T
         if xy is not None and math.hypot(xy[0] - f0.ball[0], xy[1] - f0.ball[1]) >= TOUCH_RADIUS:
             c.no_ball += 1
             continue
+        if d.kind == "hold":  # not the next touch: that is nearly always the holder's own next kick
+            kept = _hold_kept(touches, times, frames, t, team)
+            if kept is None:
+                c.mode_change += 1
+                continue
+            c.samples += 1
+            res.samples.append(Sample(d.kind, d.p, kept, t, d.unum, team if kept else "", 0, d.x, d.y,
+                                      d.command, d.reason))
+            continue
         i = _first_after(times, t)
         if i is None:
             c.no_touch += 1
@@ -274,6 +286,21 @@ def outcomes(matched: Iterable[tuple[Decision, int | None]], touches: Sequence[T
         res.samples.append(Sample(d.kind, d.p, nxt.team == team, t, d.unum, nxt.team, nxt.unum, d.x, d.y,
                                   d.command, d.reason))
     return res
+
+
+def _hold_kept(touches: Sequence[Touch], times: Sequence[int], frames: Mapping[int, Frame], t: int,
+               team: str) -> bool | None:
+    """A hold at cycle t kept the ball when no opponent touched it in the HOLD_CYCLES after (what its p is
+    about); None when play stopped within them."""
+    span = range(t + 1, t + 1 + int(HOLD_CYCLES))
+    if any((f := frames.get(tt)) is None or f.playmode != "play_on" for tt in span):
+        return None
+    i = _first_after(times, t)
+    while i is not None and i < len(touches) and touches[i].time in span:
+        if touches[i].team != team:
+            return False
+        i += 1
+    return True
 
 
 def _first_after(times: Sequence[int], t: int) -> int | None:
