@@ -320,9 +320,11 @@ def test_a_hold_is_lost_only_to_an_opponents_touch_within_its_cycles(opp_at: int
         contacts.append(oc.Command(opp_at, THEM, 3, "(tackle 0)"))
     frames = _frames(10, players)
     r = _run("hold", sorted(contacts, key=lambda c: c.time), frames)
-    assert [(s.kind, s.kept) for s in r.samples] == [("hold", kept)]
+    assert [(s.kind, s.kept, s.next_team, s.next_unum) for s in r.samples] == [
+        ("hold", kept, US if kept else THEM, 7 if kept else 3)]
     if opp_at != 101:  # the next-touch rule, for any other kind: the holder's own kick at 101 keeps it
-        assert [s.kept for s in _run("dribble", sorted(contacts, key=lambda c: c.time), frames).samples] == [True]
+        dribble = _run("dribble", sorted(contacts, key=lambda c: c.time), frames)
+        assert [s.kept for s in dribble.samples] == [True]
 
 
 def test_a_hold_when_play_stops_within_its_cycles_is_skipped() -> None:

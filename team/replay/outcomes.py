@@ -253,13 +253,14 @@ def outcomes(matched: Iterable[tuple[Decision, int | None]], touches: Sequence[T
             c.no_ball += 1
             continue
         if d.kind == "hold":  # not the next touch: that is nearly always the holder's own next kick
-            kept = _hold_kept(touches, times, frames, t, team)
-            if kept is None:
+            held = _hold_outcome(touches, times, frames, t, team)
+            if held is None:
                 c.mode_change += 1
                 continue
             c.samples += 1
-            res.samples.append(Sample(d.kind, d.p, kept, t, d.unum, team if kept else "", 0, d.x, d.y,
-                                      d.command, d.reason))
+            by = held[1] if held[1] is not None else Touch(t, team, d.unum)  # kept: still the holder's
+            res.samples.append(Sample(d.kind, d.p, held[0], t, d.unum, by.team, by.unum, d.x, d.y, d.command,
+                                      d.reason))
             continue
         i = _first_after(times, t)
         if i is None:
@@ -288,19 +289,19 @@ def outcomes(matched: Iterable[tuple[Decision, int | None]], touches: Sequence[T
     return res
 
 
-def _hold_kept(touches: Sequence[Touch], times: Sequence[int], frames: Mapping[int, Frame], t: int,
-               team: str) -> bool | None:
-    """A hold at cycle t kept the ball when no opponent touched it in the HOLD_CYCLES after (what its p is
-    about); None when play stopped within them."""
+def _hold_outcome(touches: Sequence[Touch], times: Sequence[int], frames: Mapping[int, Frame], t: int,
+                  team: str) -> tuple[bool, Touch | None] | None:
+    """(kept, the opponent's touch that lost it) of a hold at cycle t: lost when an opponent touched the ball
+    in the HOLD_CYCLES after (what its p is about); None when play stopped within them."""
     span = range(t + 1, t + 1 + int(HOLD_CYCLES))
     if any((f := frames.get(tt)) is None or f.playmode != "play_on" for tt in span):
         return None
     i = _first_after(times, t)
     while i is not None and i < len(touches) and touches[i].time in span:
         if touches[i].team != team:
-            return False
+            return False, touches[i]
         i += 1
-    return True
+    return True, None
 
 
 def _first_after(times: Sequence[int], t: int) -> int | None:
