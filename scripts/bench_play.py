@@ -2,6 +2,10 @@
 """Play benchmark: N synch halves of Delaunay FC against itself, its SBSP variant or helios-base; figures.
 
     python scripts/bench_play.py [--halves N] [--cycles C] [--opponent self|sbsp|helios] [--log-dir DIR]
+                                 [--left ours|helios]
+
+``--left helios`` puts helios-base on the left instead of us (with ``--opponent helios``: helios-base against
+itself), the yardstick for what a team scores against helios-base's defence; the figures are the left team's.
 
 ``sbsp``: our own team with every situation formation of conf/team.yaml replaced by its SBSP fit
 (formations.sbsp.fit_sbsp: least-squares home and attraction per player, region from the samples), the rest
@@ -180,16 +184,19 @@ def sbsp_team(out_dir: Path, conf: Path = TEAM_CONF) -> Path:
 
 
 def play_half(cycles: int, log_dir: Path, opponent: str, player_log_level: str = "WARNING",
-              timeout: float | None = None, beliefs: bool = False) -> Half:  # fmt: skip
+              timeout: float | None = None, beliefs: bool = False, left: str = "ours") -> Half:  # fmt: skip
     """One half and its figures; `player_log_level` INFO makes our players log every with-ball decision
     (what scripts/calibrate_actions.py reads); `timeout` (s) ends a match that hangs; `beliefs` makes our
-    players write belief logs (team.replay.belief) beside the rcg."""
+    players write belief logs (team.replay.belief) beside the rcg; `left` "helios" puts helios-base on the
+    left (the figures are then helios-base's)."""
     from team.match import OUR_START, run_match
     from team.replay.stats import match_stats
 
     ours = f"{OUR_START} --log-level {player_log_level}"
-    left = f"{ours} --belief-dir {{log_dir}}" if beliefs else ours
-    kw: dict[str, str] = {"left": left}
+    left_cmd = f"{ours} --belief-dir {{log_dir}}" if beliefs else ours
+    kw: dict[str, str] = {"left": left_cmd}
+    if left == "helios":
+        kw["left"], kw["left_name"] = f"{helios_start()}{HELIOS_ARGS}", "HELIOS_A"
     if opponent == "helios":
         kw["right"], kw["right_name"] = f"{helios_start()}{HELIOS_ARGS}", "HELIOS_base"
     elif opponent == "sbsp":
@@ -221,6 +228,8 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--cycles", type=int, default=3000, help="cycles per half (default 3000)")
     p.add_argument("--opponent", choices=("self", "sbsp", "helios"), default="self",
                    help="right team: ourselves, our SBSP-positioned variant, or helios-base")
+    p.add_argument("--left", choices=("ours", "helios"), default="ours",
+                   help="left team, whose figures are printed: ours (default) or helios-base (the yardstick)")
     p.add_argument("--log-dir", default=None, help="keep the logs here (default: a temporary directory)")
     p.add_argument("--player-log-level", default="WARNING", choices=("DEBUG", "INFO", "WARNING", "ERROR"),
                    help="our players' logging level (INFO: every with-ball decision, for calibrate_actions)")
@@ -237,7 +246,7 @@ def main(argv: list[str] | None = None) -> int:
         print(f"bench_play: --half-timeout must be > 0, got {args.half_timeout}", file=sys.stderr)
         return 2
     timeout = args.half_timeout if args.half_timeout is not None else 0.4 * args.cycles + 60.0
-    if args.opponent == "helios" and not helios_start().is_file():
+    if "helios" in (args.opponent, args.left) and not helios_start().is_file():
         print(f"bench_play: helios-base not found: no {helios_start()} (build it and set $HELIOS_BASE "
               "to its directory)", file=sys.stderr)
         return 2
@@ -250,7 +259,7 @@ def main(argv: list[str] | None = None) -> int:
         for i in range(args.halves):
             try:
                 h = play_half(args.cycles, root / f"half{i + 1}", args.opponent, args.player_log_level,
-                              timeout, args.beliefs)
+                              timeout, args.beliefs, left=args.left)
             except MatchError as exc:
                 # one half that would not start (a player not ready in time on a loaded machine, session 11)
                 # must not throw away the halves already played: report it and go on
@@ -273,7 +282,7 @@ def main(argv: list[str] | None = None) -> int:
         print(f"bench_play: all {failed} halves failed", file=sys.stderr)
         return 2
     scale = 3000.0 / args.cycles
-    print(f"opponent: {args.opponent}, {n} half/halves of {args.cycles} cycles (synch)"
+    print(f"left: {args.left}, opponent: {args.opponent}, {n} half/halves of {args.cycles} cycles (synch)"
           + (f"; {failed} more failed and are not counted" if failed else ""))
     print(f"goals per half (scaled to 3000 cycles): scored {sum(h.ours for h in halves) / n * scale:.2f}, "
           f"conceded {sum(h.theirs for h in halves) / n * scale:.2f}")

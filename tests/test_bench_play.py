@@ -113,7 +113,7 @@ def test_a_half_that_fails_to_start_is_skipped_and_the_others_are_counted(monkey
 
     beliefs = []
 
-    def fake_half(cycles, log_dir, opponent, level, timeout, belief_logs):
+    def fake_half(cycles, log_dir, opponent, level, timeout, belief_logs, left="ours"):
         beliefs.append(belief_logs)
         h = next(played)
         if h is None:
@@ -129,7 +129,7 @@ def test_a_half_that_fails_to_start_is_skipped_and_the_others_are_counted(monkey
         "(half skipped)"]
     assert "2 half/halves of 3000 cycles (synch); 1 more failed and are not counted" in out
     assert "scored 0.50, conceded 1.50" in out  # (1 + 0) / 2 and (0 + 3) / 2: the failed half left out
-    monkeypatch.setattr(bp, "play_half", lambda *a: (_ for _ in ()).throw(MatchError("no server")))
+    monkeypatch.setattr(bp, "play_half", lambda *a, **k: (_ for _ in ()).throw(MatchError("no server")))
     assert bp.main(["--halves", "2"]) == 2
     assert "all 2 halves failed" in capsys.readouterr().err
 
@@ -193,5 +193,32 @@ def test_helios_is_found_by_its_env_var_and_its_absence_is_one_line(monkeypatch,
     assert bp.main(["--opponent", "helios"]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and str(tmp_path / "hb" / "src" / "start.sh") in err[0] and "$HELIOS_BASE" in err[0]
+    assert bp.main(["--left", "helios"]) == 2  # helios-base on the left needs it as much
+    assert str(tmp_path / "hb" / "src" / "start.sh") in capsys.readouterr().err
     monkeypatch.delenv("HELIOS_BASE")
     assert bp.helios_start() == Path("/opt/src/helios-base/src/start.sh")
+
+
+def test_left_helios_puts_helios_base_on_the_left_with_its_own_name(monkeypatch, tmp_path: Path) -> None:
+    """--left helios: the match's left command is helios-base's start script (not our team) under a name
+    other than the right one's, also when the opponent is helios-base too (a name clash is a MatchError)."""
+    bp = _bench_play()
+    import team.match as tm
+
+    seen = {}
+
+    def fake_match(cycles, log_dir, **kw):
+        seen.update(kw)
+        raise tm.MatchError("stop here")
+
+    monkeypatch.setattr(tm, "run_match", fake_match)
+    monkeypatch.setenv("HELIOS_BASE", str(tmp_path / "hb"))
+    with pytest.raises(tm.MatchError):
+        bp.play_half(300, tmp_path / "h", "helios", left="helios")
+    start = str(tmp_path / "hb" / "src" / "start.sh")
+    assert seen["left"].startswith(start) and seen["right"].startswith(start)
+    assert seen["left_name"] != seen["right_name"]
+    seen.clear()
+    with pytest.raises(tm.MatchError):
+        bp.play_half(300, tmp_path / "h2", "self")
+    assert "start.sh" not in seen["left"] and "left_name" not in seen  # ours, under our default name
