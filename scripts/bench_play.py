@@ -2,10 +2,11 @@
 """Play benchmark: N synch halves of Delaunay FC against itself, its SBSP variant or helios-base; figures.
 
     python scripts/bench_play.py [--halves N] [--cycles C] [--opponent self|sbsp|helios] [--log-dir DIR]
-                                 [--left ours|helios]
+                                 [--left ours|sbsp|helios]
 
-``--left helios`` puts helios-base on the left instead of us (with ``--opponent helios``: helios-base against
-itself), the yardstick for what a team scores against helios-base's defence; the figures are the left team's.
+``--left`` picks the left team, whose figures are printed: ``helios`` (with ``--opponent helios``: helios-base
+against itself) is the yardstick for what a team scores against helios-base's defence; ``sbsp`` against
+``--opponent helios`` compares the two positionings through a common, strong opponent.
 
 ``sbsp``: our own team with every situation formation of conf/team.yaml replaced by its SBSP fit
 (formations.sbsp.fit_sbsp: least-squares home and attraction per player, region from the samples), the rest
@@ -197,6 +198,9 @@ def play_half(cycles: int, log_dir: Path, opponent: str, player_log_level: str =
     kw: dict[str, str] = {"left": left_cmd}
     if left == "helios":
         kw["left"], kw["left_name"] = f"{helios_start()}{HELIOS_ARGS}", "HELIOS_A"
+    elif left == "sbsp":
+        conf = sbsp_team(log_dir / "sbsp-left")
+        kw["left"], kw["left_name"] = f"{left_cmd} --config {conf}", "DelaunaySBSP"
     if opponent == "helios":
         kw["right"], kw["right_name"] = f"{helios_start()}{HELIOS_ARGS}", "HELIOS_base"
     elif opponent == "sbsp":
@@ -228,8 +232,9 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--cycles", type=int, default=3000, help="cycles per half (default 3000)")
     p.add_argument("--opponent", choices=("self", "sbsp", "helios"), default="self",
                    help="right team: ourselves, our SBSP-positioned variant, or helios-base")
-    p.add_argument("--left", choices=("ours", "helios"), default="ours",
-                   help="left team, whose figures are printed: ours (default) or helios-base (the yardstick)")
+    p.add_argument("--left", choices=("ours", "sbsp", "helios"), default="ours",
+                   help="left team, whose figures are printed: ours (default), our SBSP variant, or helios-base "
+                        "(the yardstick)")
     p.add_argument("--log-dir", default=None, help="keep the logs here (default: a temporary directory)")
     p.add_argument("--player-log-level", default="WARNING", choices=("DEBUG", "INFO", "WARNING", "ERROR"),
                    help="our players' logging level (INFO: every with-ball decision, for calibrate_actions)")
@@ -244,6 +249,10 @@ def main(argv: list[str] | None = None) -> int:
         return 2
     if args.half_timeout is not None and args.half_timeout <= 0:
         print(f"bench_play: --half-timeout must be > 0, got {args.half_timeout}", file=sys.stderr)
+        return 2
+    if args.left == args.opponent == "sbsp":
+        print("bench_play: --left sbsp with --opponent sbsp would be one team twice; use --opponent self",
+              file=sys.stderr)
         return 2
     timeout = args.half_timeout if args.half_timeout is not None else 0.4 * args.cycles + 60.0
     if "helios" in (args.opponent, args.left) and not helios_start().is_file():

@@ -222,3 +222,17 @@ def test_left_helios_puts_helios_base_on_the_left_with_its_own_name(monkeypatch,
     with pytest.raises(tm.MatchError):
         bp.play_half(300, tmp_path / "h2", "self")
     assert "start.sh" not in seen["left"] and "left_name" not in seen  # ours, under our default name
+    seen.clear()
+    with pytest.raises(tm.MatchError):
+        bp.play_half(300, tmp_path / "h3", "helios", left="sbsp")
+    config = seen["left"].split("--config ")[1].split()[0]
+    assert seen["left_name"] == load_config(Path(config)).team == "DelaunaySBSP"  # the SBSP variant's file
+
+
+def test_the_sbsp_variant_twice_is_refused_in_one_line(monkeypatch, capsys) -> None:
+    """--left sbsp --opponent sbsp would be one team name on both sides: refused before any half starts."""
+    bp = _bench_play()
+    monkeypatch.setattr(bp, "play_half", lambda *a, **k: pytest.fail("no half may start"))
+    assert bp.main(["--left", "sbsp", "--opponent", "sbsp"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "--left sbsp" in err[0]
