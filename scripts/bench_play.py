@@ -233,8 +233,8 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--opponent", choices=("self", "sbsp", "helios"), default="self",
                    help="right team: ourselves, our SBSP-positioned variant, or helios-base")
     p.add_argument("--left", choices=("ours", "sbsp", "helios"), default="ours",
-                   help="left team, whose figures are printed: ours (default), our SBSP variant, or helios-base "
-                        "(the yardstick)")
+                   help="left team, whose figures are printed: ours (default), our SBSP variant, or "
+                        "helios-base (the yardstick)")
     p.add_argument("--log-dir", default=None, help="keep the logs here (default: a temporary directory)")
     p.add_argument("--player-log-level", default="WARNING", choices=("DEBUG", "INFO", "WARNING", "ERROR"),
                    help="our players' logging level (INFO: every with-ball decision, for calibrate_actions)")
