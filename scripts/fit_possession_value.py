@@ -57,13 +57,12 @@ def band_table(samples: vf.ValueSamples, table: dict) -> str:
 
 def plot(table: dict, out: str) -> None:
     """Both tables as heat maps (our frame for ours; theirs in their frame, attacking +x too)."""
-    try:
-        import matplotlib
+    from team.replay.pictures import pyplot
 
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-    except ImportError:
-        raise ValueError("--plot needs matplotlib: pip install -e .[plot]") from None
+    try:
+        plt = pyplot()
+    except RuntimeError as exc:
+        raise ValueError(f"--plot: {exc}") from None
     fig, axes = plt.subplots(1, 2, figsize=(12, 4.2))
     xs, ys = np.array(table["x"]), np.array(table["y"])
     for ax, key in zip(axes, ("ours", "theirs"), strict=True):

@@ -16,7 +16,8 @@ LEFT_COLOUR = "#f2d024"
 RIGHT_COLOUR = "#d43b3b"
 
 
-def _pyplot() -> Any:
+def pyplot() -> Any:
+    """matplotlib.pyplot on the Agg backend (no screen); RuntimeError naming the ``plot`` extra if missing."""
     try:
         import matplotlib
 
@@ -50,7 +51,7 @@ def find_frame(game: GameLog, cycle: int, stime: int = 0) -> ShowFrame:
 def picture(frame: ShowFrame, out: str | Path, targets: np.ndarray | None = None, target_side: str = "l",
             title: str | None = None) -> Path:
     """PNG of one show: both teams with numbers, the ball, and optional (11, 2) ABSOLUTE targets."""
-    plt = _pyplot()
+    plt = pyplot()
     fig, ax = plt.subplots(figsize=(10.5, 7.2), dpi=100)
     try:
         draw_pitch(ax)
@@ -90,7 +91,7 @@ def picture(frame: ShowFrame, out: str | Path, targets: np.ndarray | None = None
 def heatmap(game: GameLog, side: str, unum: int, out: str | Path, bin_m: float = 2.5,
             modes: tuple[str, ...] = ("play_on",)) -> Path:
     """PNG heat map of where (side, unum) stood in the shows with a play mode in ``modes``."""
-    plt = _pyplot()
+    plt = pyplot()
     i = slot_index(side, unum)
     xs, ys = [], []
     name = None
