@@ -55,3 +55,32 @@ def test_main_prints_and_fails_in_one_line(tmp_path: Path, capsys: pytest.Captur
     assert len(err) == 1 and "e.out: no 'half N: A-B' lines" in err[0]
     assert cr.main([str(tmp_path / "missing.out")]) == 2
     assert "cannot read" in capsys.readouterr().err
+
+
+def test_plot_draws_each_runs_means_from_its_halves(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    pytest.importorskip("matplotlib")
+    import matplotlib.pyplot as plt
+
+    a = bench_out(tmp_path / "ours.out", [(0, 3), (1, 1), (0, 2)])
+    b = bench_out(tmp_path / "helios.out", [(2, 2), (4, 0)])
+    saved = []
+    monkeypatch.setattr(plt, "close", lambda fig: saved.append(fig))  # keep the figure to look at it
+    out = tmp_path / "runs.png"
+    assert cr.main([str(a), str(b), "--permutations", "50", "--plot", str(out)]) == 0
+    assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    (ax,) = saved[0].axes
+    bars = {p.get_gid(): p.get_height() for p in ax.patches}
+    # run 0 scored 1/3 and conceded 6/3, run 1 scored 6/2 and conceded 2/2 (the halves written above)
+    assert bars == pytest.approx({"scored-0": 1 / 3, "conceded-0": 2.0, "scored-1": 3.0, "conceded-1": 1.0})
+    labels = [t.get_text() for t in ax.get_xticklabels()]
+    assert labels == ["ours\n(3 halves)", "helios\n(2 halves)"]
+
+
+def test_plot_to_an_unwritable_place_fails_in_one_line(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    pytest.importorskip("matplotlib")
+    a = bench_out(tmp_path / "a.out", [(0, 3)])
+    assert cr.main([str(a), "--plot", str(tmp_path / "no" / "such" / "dir.png")]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and err[0].startswith("compare_runs: error:")
