@@ -13,6 +13,11 @@ import time
 from collections.abc import Sequence
 from pathlib import Path
 
+# Cycles from the 22nd player's connection to the automatic kick-off (the server's own default). helios-base's
+# coach connects after its players and substitutes about 11 cycles later: at 10 (sessions 1-35) the team on
+# the right side missed it and played every half on default player types.
+KICK_OFF_WAIT = 100
+
 ENV_VAR = "RCSSSERVER"
 HELIOS_ENV = "HELIOS_BASE"  # helios-base's build directory (its src/start.sh starts the team)
 HELIOS_DEFAULT = "/opt/src/helios-base"
@@ -67,7 +72,7 @@ def server_args(
     cycles: int = 3000,
     synch: bool = True,
     connect_wait: int = 600,
-    kick_off_wait: int = 10,
+    kick_off_wait: int = KICK_OFF_WAIT,
     game_over_wait: int = 5,
     extra: Sequence[str] = (),
 ) -> list[str]:
@@ -75,7 +80,9 @@ def server_args(
 
     ``half_time`` is in seconds (10 cycles each), so ``cycles`` is rounded up to a multiple of 10.
     ``connect_wait`` / ``kick_off_wait`` / ``game_over_wait`` count server cycles (50 ms each before
-    kick-off in synch mode) and keep the automatic referee from idling.
+    kick-off in synch mode) and keep the automatic referee from idling; ``kick_off_wait`` counts from the
+    last player's connection and must leave the coaches, who connect last, time for their kick-off
+    substitutions (`KICK_OFF_WAIT`).
     """
     if cycles <= 0:
         raise ValueError(f"cycles must be positive, got {cycles}")

@@ -87,6 +87,14 @@ def test_a_foreign_start_command_plays_the_right_side(rcssserver: str, tmp_path:
     assert result.rcl is not None
     stats = body_command_stats(result.rcl, ("DelaunayFC",), last_cycle=100)
     assert len(stats.per_player) == 11 and stats.missing_share <= 0.01
+    # helios-base's coach connects after its players and needs about 11 cycles before its kick-off
+    # substitutions; with the kick-off 10 cycles after the last player (sessions 1-35) the right side played
+    # every half on default player types. Both coaches must have changed their types before the kick-off.
+    lines = result.rcl.read_text(encoding="utf-8", errors="replace").splitlines()
+    kick_off = next(i for i, line in enumerate(lines) if "(referee kick_off_" in line)
+    for team in ("DelaunayFC", name):
+        changes = [line for line in lines[:kick_off] if f"Recv {team}_Coach: (change_player_type" in line]
+        assert len(changes) >= 10, f"{team}'s coach changed {len(changes)} player types before the kick-off"
     assert processes_mentioning(name) == []
     assert processes_mentioning(str(tmp_path / "logs")) == []
 
