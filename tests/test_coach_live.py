@@ -156,7 +156,8 @@ def test_a_failing_coach_is_one_line_and_the_team_plays_on(rcssserver: str, tmp_
     wrong = free_udp_port_block(1)
     logs = tmp_path / "server"
     logs.mkdir()
-    args = server_args(port, str(logs), cycles=3000, synch=True, connect_wait=100000)
+    # no coach joins here, so the kick-off need not wait for one: 10 cycles, within the 2 s slept below
+    args = server_args(port, str(logs), cycles=3000, synch=True, connect_wait=100000, kick_off_wait=10)
 
     def launch(team: str, *extra: str) -> subprocess.Popen:
         return subprocess.Popen(
