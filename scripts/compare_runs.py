@@ -119,17 +119,19 @@ def main(argv: list[str] | None = None) -> int:
         ap.error(f"--permutations {args.permutations}: must be at least 1")
 
     def body() -> None:
-        runs = [(p, np.array(read_run(Path(p), args.against == "their"), dtype=float)) for p in args.runs]
+        scores = [(Path(p), read_scores(Path(p))) for p in args.runs]  # each file read once
+        side = 1 if args.against == "their" else 0
+        runs = [(p, np.array([h[side] for h in halves], dtype=float)) for p, halves in scores]
         what = "conceded" if args.against == "their" else "scored"
         for p, v in runs:
-            print(f"  {Path(p).name:24s} {len(v):3d} halves  {what} {v.mean():5.2f} a half  "
+            print(f"  {p.name:24s} {len(v):3d} halves  {what} {v.mean():5.2f} a half  "
                   f"({', '.join(str(int(g)) for g in v)})")
         groups = [v for _, v in runs]
         allv = np.concatenate(groups)
         mean, sd = allv.mean(), allv.std(ddof=1) if len(allv) > 1 else 0.0
         ratio = sd * sd / mean if mean > 0 else math.nan
         print(f"pooled: {len(allv)} halves, {what} {mean:.2f} a half (std {sd:.2f}, standard error "
-              f"{sd / math.sqrt(len(allv)):.2f}); variance / mean {ratio:.2f} (1 for Poisson counts)")
+              f"{standard_error(allv):.2f}); variance / mean {ratio:.2f} (1 for Poisson counts)")
         if len(groups) >= 2:
             print(f"runs: F = {f_statistic(groups):.2f} over {len(groups)} runs; permutation p = "
                   f"{permutation_p(groups, args.permutations):.3f} ({args.permutations} regroupings)")
@@ -137,7 +139,7 @@ def main(argv: list[str] | None = None) -> int:
             print(f"Welch t (first - second) = {welch_t(*groups):.2f}")
         if args.plot is not None:
             try:
-                plot_runs([(Path(p).stem, read_scores(Path(p))) for p in args.runs], args.plot)
+                plot_runs([(p.stem, halves) for p, halves in scores], args.plot)
             except RuntimeError as exc:  # matplotlib missing
                 raise ValueError(str(exc)) from None
             print(f"picture: {args.plot}")
