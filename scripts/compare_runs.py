@@ -138,10 +138,7 @@ def main(argv: list[str] | None = None) -> int:
         if len(groups) == 2:
             print(f"Welch t (first - second) = {welch_t(*groups):.2f}")
         if args.plot is not None:
-            try:
-                plot_runs([(p.stem, halves) for p, halves in scores], args.plot)
-            except RuntimeError as exc:  # matplotlib missing
-                raise ValueError(str(exc)) from None
+            plot_runs([(p.stem, halves) for p, halves in scores], args.plot)
             print(f"picture: {args.plot}")
 
     return run_report("compare_runs", body)

@@ -59,10 +59,7 @@ def plot(table: dict, out: str) -> None:
     """Both tables as heat maps (our frame for ours; theirs in their frame, attacking +x too)."""
     from team.replay.pictures import pyplot
 
-    try:
-        plt = pyplot()
-    except RuntimeError as exc:
-        raise ValueError(f"--plot: {exc}") from None
+    plt = pyplot()
     fig, axes = plt.subplots(1, 2, figsize=(12, 4.2))
     xs, ys = np.array(table["x"]), np.array(table["y"])
     for ax, key in zip(axes, ("ours", "theirs"), strict=True):

@@ -84,3 +84,21 @@ def test_plot_to_an_unwritable_place_fails_in_one_line(
     assert cr.main([str(a), "--plot", str(tmp_path / "no" / "such" / "dir.png")]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and err[0].startswith("compare_runs: error:")
+
+
+def test_plot_without_matplotlib_names_the_extra_in_one_line(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch
+) -> None:
+    import sys
+
+    from formations.plot import INSTALL_HINT
+
+    for name in list(sys.modules):
+        if name == "matplotlib" or name.startswith("matplotlib."):
+            monkeypatch.delitem(sys.modules, name)
+    monkeypatch.setitem(sys.modules, "matplotlib", None)  # makes "import matplotlib" raise ImportError
+    a = bench_out(tmp_path / "a.out", [(0, 3)])
+    assert cr.main([str(a), "--plot", str(tmp_path / "runs.png")]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert err == [f"compare_runs: error: {INSTALL_HINT}"]
+    assert not (tmp_path / "runs.png").exists()

@@ -17,14 +17,17 @@ RIGHT_COLOUR = "#d43b3b"
 
 
 def pyplot() -> Any:
-    """matplotlib.pyplot on the Agg backend (no screen); RuntimeError naming the ``plot`` extra if missing."""
+    """matplotlib.pyplot on the Agg backend (no screen); formations.plot.PlotUnavailable (naming the ``plot``
+    extra) if it is missing, the one error every picture-drawing script reports in one line."""
+    from formations.plot import INSTALL_HINT, PlotUnavailable
+
     try:
         import matplotlib
 
         matplotlib.use("Agg")
         import matplotlib.pyplot as plt
-    except ImportError as exc:  # pragma: no cover - the plot extra is missing
-        raise RuntimeError("matplotlib is needed for pictures: pip install '.[plot]'") from exc
+    except ImportError:
+        raise PlotUnavailable(INSTALL_HINT) from None
     return plt
 
 

@@ -64,14 +64,16 @@ def reading(items: Sequence[T]) -> Iterator[T]:
 
 def run_report(prog: str, body: Callable[[], None]) -> int:
     """Run a report's body with warnings logged: 0 when it printed its tables, 2 with "PROG: error: ..." on
-    stderr when its input is unusable (ValueError, which the log readers' LogError is, or OSError); a closed
-    pipe (``| head``) ends it quietly."""
+    stderr when its input is unusable (ValueError, which the log readers' LogError is, or OSError) or a
+    picture cannot be drawn (the ``plot`` extra missing); a closed pipe (``| head``) ends it quietly."""
     logging.basicConfig(level=logging.WARNING, format="%(levelname)s %(name)s: %(message)s")
+    from formations.plot import PlotUnavailable
+
     try:
         body()
     except BrokenPipeError:
         sys.stderr.close()
-    except (ValueError, OSError) as exc:
+    except (ValueError, OSError, PlotUnavailable) as exc:
         print(f"{prog}: error: {exc}", file=sys.stderr)
         return 2
     return 0
