@@ -13,11 +13,10 @@ against itself) is the yardstick for what a team scores against helios-base's de
 of the team unchanged: the issue's "our own SBSP-positioned variant".
 
 Per half and in total: score, shots/passes (team.replay.stats), the metres our field players ran (least, mean)
-and the goalie,
-cycles any of our players stood outside the pitch (max per player), our set plays and how many of them ran
-into the server's time limit (a drop_ball right after them), Python exceptions in our player logs, and in
-total the goals conceded per sixth of the half (half of helios' goals came in the last third while our
-defenders were tired).
+and the goalie, cycles any of our players stood outside the pitch (max per player), our set plays and how many
+of them ran into the server's time limit (a drop_ball right after them), Python exceptions in the player logs
+of every side that runs our code, and in total the goals conceded per sixth of the half (half of helios' goals
+came in the last third while our defenders were tired).
 """
 
 from __future__ import annotations
@@ -221,7 +220,10 @@ def play_half(cycles: int, log_dir: Path, opponent: str, player_log_level: str =
         events = referee_events(result.rcl)
         h.setplays, h.stalled, h.slowest = setplay_figures(events)
         h.conceded_at = conceded_times(events)
-    h.exceptions = exceptions_in(log_dir, result.left)
+    # every side that runs our code (helios-base's tracebacks, if any, are not ours to count)
+    python_sides = [n for n, theirs in ((result.left, left == "helios"), (result.right, opponent == "helios"))
+                    if not theirs]
+    h.exceptions = sum(exceptions_in(log_dir, n) for n in python_sides)
     return h
 
 

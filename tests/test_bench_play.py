@@ -236,3 +236,23 @@ def test_the_sbsp_variant_twice_is_refused_in_one_line(monkeypatch, capsys) -> N
     assert bp.main(["--left", "sbsp", "--opponent", "sbsp"]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "--left sbsp" in err[0]
+
+
+def test_exceptions_are_counted_in_every_side_that_runs_our_code(monkeypatch, tmp_path: Path) -> None:
+    """--left helios --opponent self: our players are on the right and their tracebacks count; helios-base's
+    logs never do (the count used to read the left team's logs only)."""
+    bp = _bench_play()
+    import team.match as tm
+
+    def fake_match(cycles, log_dir, **kw):
+        log_dir.mkdir(parents=True, exist_ok=True)
+        left, right = kw.get("left_name", "DelaunayFC"), kw.get("right_name", "DelaunayFC2")
+        (log_dir / f"{left}-1.err").write_text("Traceback (most recent call last):\n")
+        (log_dir / f"{right}-7.err").write_text("Traceback (most recent call last):\nTraceback (most\n")
+        return tm.MatchResult(left, right, 0, 0, cycles, None, None, log_dir, 1.0, 1.0)
+
+    monkeypatch.setattr(tm, "run_match", fake_match)
+    monkeypatch.setenv("HELIOS_BASE", str(tmp_path / "hb"))
+    assert bp.play_half(300, tmp_path / "a", "self", left="helios").exceptions == 2  # the right side's only
+    assert bp.play_half(300, tmp_path / "b", "helios").exceptions == 1  # ours on the left only
+    assert bp.play_half(300, tmp_path / "c", "self").exceptions == 3  # both sides are ours
