@@ -2,11 +2,13 @@
 """Play benchmark: N synch halves of Delaunay FC against itself, its SBSP variant or helios-base; figures.
 
     python scripts/bench_play.py [--halves N] [--cycles C] [--opponent self|sbsp|helios] [--log-dir DIR]
-                                 [--left ours|sbsp|helios]
+                                 [--left ours|sbsp|helios] [--swap]
 
 ``--left`` picks the left team, whose figures are printed: ``helios`` (with ``--opponent helios``: helios-base
 against itself) is the yardstick for what a team scores against helios-base's defence; ``sbsp`` against
-``--opponent helios`` compares the two positionings through a common, strong opponent.
+``--opponent helios`` compares the two positionings through a common, strong opponent. ``--swap`` plays the
+``--left`` team on the right side instead (its figures are still the ones printed): a side must change
+nothing, and once it did (helios-base's coach on the right substituted too late, session 36).
 
 ``sbsp``: our own team with every situation formation of conf/team.yaml replaced by its SBSP fit
 (formations.sbsp.fit_sbsp: least-squares home and attraction per player, region from the samples), the rest
@@ -42,7 +44,7 @@ _REF = re.compile(r"^(\d+),(\d+)\t\(referee (\S+)\)")
 
 @dataclass
 class Half:
-    """Figures of one half, for the left team (ours)."""
+    """Figures of one half, for the --left team (ours by default), on whichever side it played."""
 
     ours: int = 0
     theirs: int = 0
@@ -184,11 +186,13 @@ def sbsp_team(out_dir: Path, conf: Path = TEAM_CONF) -> Path:
 
 
 def play_half(cycles: int, log_dir: Path, opponent: str, player_log_level: str = "WARNING",
-              timeout: float | None = None, beliefs: bool = False, left: str = "ours") -> Half:  # fmt: skip
+              timeout: float | None = None, beliefs: bool = False, left: str = "ours",
+              swap: bool = False) -> Half:  # fmt: skip
     """One half and its figures; `player_log_level` INFO makes our players log every with-ball decision
     (what scripts/calibrate_actions.py reads); `timeout` (s) ends a match that hangs; `beliefs` makes our
     players write belief logs (team.replay.belief) beside the rcg; `left` "helios" puts helios-base on the
-    left (the figures are then helios-base's)."""
+    left (the figures are then helios-base's); `swap` plays that team on the right and the opponent on the
+    left (the figures stay that team's)."""
     from team.match import OUR_START, run_match
     from team.replay.stats import match_stats
 
@@ -204,26 +208,36 @@ def play_half(cycles: int, log_dir: Path, opponent: str, player_log_level: str =
         kw["right"], kw["right_name"] = f"{helios_start()}{HELIOS_ARGS}", "HELIOS_base"
     elif opponent == "sbsp":
         kw["right"], kw["right_name"] = f"{ours} --config {sbsp_team(log_dir / 'sbsp')}", "DelaunaySBSP"
+    side = "l"
+    if swap:  # each team keeps its name (run_match's defaults: DelaunayFC on the left, DelaunayFC2)
+        side = "r"
+        kw["left"], kw["right"] = kw["right"], kw["left"]
+        names = kw.get("left_name", "DelaunayFC"), kw.get("right_name", "DelaunayFC2")
+        kw["right_name"], kw["left_name"] = names
     # generous: 22 players start up slowly on a loaded machine (a half beside two matches missed 120 s)
     result = run_match(cycles, log_dir, synch=True, connect_timeout=300.0, timeout=timeout, **kw)
-    h = Half(result.score_left, result.score_right, notes=list(result.notes))
+    scores = (result.score_left, result.score_right)
+    h = Half(*(scores[::-1] if swap else scores), notes=list(result.notes))
     if result.rcg is not None:
-        run, out, h.pushed = run_figures(result.rcg)
+        run, out, h.pushed = run_figures(result.rcg, side)
         h.run_goalie, h.run_min, h.run_mean = run[0], min(run[1:]), sum(run[1:]) / 10.0
         h.outside_max = max(out)
         try:
             st = match_stats(result.rcg, result.rcl, strict=False)
-            h.shots, h.their_shots, h.passes = st.left.shots, st.right.shots, st.left.passes
+            mine, theirs = (st.right, st.left) if swap else (st.left, st.right)
+            h.shots, h.their_shots, h.passes = mine.shots, theirs.shots, mine.passes
         except (ValueError, OSError) as exc:  # the stats are extras; the bench figures stand without them
             h.notes.append(f"stats: {exc}")
     if result.rcl is not None:
         events = referee_events(result.rcl)
-        h.setplays, h.stalled, h.slowest = setplay_figures(events)
-        h.conceded_at = conceded_times(events)
+        h.setplays, h.stalled, h.slowest = setplay_figures(events, side)
+        h.conceded_at = conceded_times(events, side)
     # every side that runs our code (helios-base's tracebacks, if any, are not ours to count)
-    python_sides = [n for n, theirs in ((result.left, left == "helios"), (result.right, opponent == "helios"))
-                    if not theirs]
-    h.exceptions = sum(exceptions_in(log_dir, n) for n in python_sides)
+    helios_left, helios_right = left == "helios", opponent == "helios"
+    if swap:
+        helios_left, helios_right = helios_right, helios_left
+    sides = ((result.left, helios_left), (result.right, helios_right))
+    h.exceptions = sum(exceptions_in(log_dir, n) for n, helios in sides if not helios)
     return h
 
 
@@ -237,6 +251,9 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--left", choices=("ours", "sbsp", "helios"), default="ours",
                    help="left team, whose figures are printed: ours (default), our SBSP variant, or "
                         "helios-base (the yardstick)")
+    p.add_argument("--swap", action="store_true",
+                   help="the --left team plays on the right side and the opponent on the left (the figures "
+                        "stay the --left team's): to check that a side changes nothing")
     p.add_argument("--log-dir", default=None, help="keep the logs here (default: a temporary directory)")
     p.add_argument("--player-log-level", default="WARNING", choices=("DEBUG", "INFO", "WARNING", "ERROR"),
                    help="our players' logging level (INFO: every with-ball decision, for calibrate_actions)")
@@ -270,7 +287,7 @@ def main(argv: list[str] | None = None) -> int:
         for i in range(args.halves):
             try:
                 h = play_half(args.cycles, root / f"half{i + 1}", args.opponent, args.player_log_level,
-                              timeout, args.beliefs, left=args.left)
+                              timeout, args.beliefs, left=args.left, swap=args.swap)
             except MatchError as exc:
                 # one half that would not start (a player not ready in time on a loaded machine, session 11)
                 # must not throw away the halves already played: report it and go on
@@ -293,7 +310,8 @@ def main(argv: list[str] | None = None) -> int:
         print(f"bench_play: all {failed} halves failed", file=sys.stderr)
         return 2
     scale = 3000.0 / args.cycles
-    print(f"left: {args.left}, opponent: {args.opponent}, {n} half/halves of {args.cycles} cycles (synch)"
+    print(f"left: {args.left}, opponent: {args.opponent}{' (sides swapped)' if args.swap else ''}, {n} "
+          f"half/halves of {args.cycles} cycles (synch)"
           + (f"; {failed} more failed and are not counted" if failed else ""))
     print(f"goals per half (scaled to 3000 cycles): scored {sum(h.ours for h in halves) / n * scale:.2f}, "
           f"conceded {sum(h.theirs for h in halves) / n * scale:.2f}")

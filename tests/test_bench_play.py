@@ -113,7 +113,7 @@ def test_a_half_that_fails_to_start_is_skipped_and_the_others_are_counted(monkey
 
     beliefs = []
 
-    def fake_half(cycles, log_dir, opponent, level, timeout, belief_logs, left="ours"):
+    def fake_half(cycles, log_dir, opponent, level, timeout, belief_logs, left="ours", swap=False):
         beliefs.append(belief_logs)
         h = next(played)
         if h is None:
@@ -256,3 +256,36 @@ def test_exceptions_are_counted_in_every_side_that_runs_our_code(monkeypatch, tm
     assert bp.play_half(300, tmp_path / "a", "self", left="helios").exceptions == 2  # the right side's only
     assert bp.play_half(300, tmp_path / "b", "helios").exceptions == 1  # ours on the left only
     assert bp.play_half(300, tmp_path / "c", "self").exceptions == 3  # both sides are ours
+
+
+def test_swap_plays_the_named_team_on_the_right_and_keeps_its_figures(monkeypatch, tmp_path: Path) -> None:
+    """--swap: our command and name go to the right, helios-base's to the left; the half's score, goals
+    against and set plays are read for the right side (hand-written referee lines as the server's log)."""
+    bp = _bench_play()
+    import team.match as tm
+
+    seen = {}
+
+    def fake_match(cycles, log_dir, **kw):
+        seen.update(kw)
+        log_dir.mkdir(parents=True, exist_ok=True)
+        rcl = log_dir / "m.rcl"
+        rcl.write_text("\n".join([
+            "0,0\t(referee kick_off_l)", "300,0\t(referee goal_l_1)", "300,1\t(referee kick_off_r)",
+            "305,0\t(referee play_on)", "700,0\t(referee free_kick_r)", "720,0\t(referee play_on)",
+            "900,0\t(referee goal_r_1)", "950,0\t(referee goal_l_2)"]) + "\n")
+        names = kw.get("left_name", "DelaunayFC"), kw.get("right_name", "DelaunayFC2")
+        return tm.MatchResult(*names, 2, 1, cycles, None, rcl, log_dir, 1.0, 1.0)
+
+    monkeypatch.setattr(tm, "run_match", fake_match)
+    monkeypatch.setenv("HELIOS_BASE", str(tmp_path / "hb"))
+    h = bp.play_half(1000, tmp_path / "s", "helios", swap=True)
+    assert seen["left"].startswith(str(tmp_path / "hb")) and seen["left_name"] == "HELIOS_base"
+    assert "start.sh" not in seen["right"] and seen["right_name"] == "DelaunayFC"
+    assert (h.ours, h.theirs) == (1, 2)  # the right side's score first
+    assert h.conceded_at == [300, 950]  # goal_l_N: scored by the left side, against us on the right
+    assert (h.setplays, h.slowest) == (2, 20)  # our kick_off_r and free_kick_r, taken 5 and 20 cycles later
+    seen.clear()
+    h = bp.play_half(1000, tmp_path / "n", "helios")
+    assert "start.sh" not in seen["left"] and seen["right_name"] == "HELIOS_base"
+    assert (h.ours, h.theirs) == (2, 1) and h.conceded_at == [900]
