@@ -340,3 +340,17 @@ def test_the_reason_names_the_receiver_the_action_has(model):
             continue
         want = a.receiver if a.kind in ("pass", "through", "dribble") and a.receive_cycle < NEVER else 0
         assert reason_receiver(a.reason) == want, a.reason
+
+
+def test_in_front_of_our_goal_a_pass_kept_four_times_in_five_loses_to_a_safe_hold() -> None:
+    """Our centre back on our six-yard line, nobody able to reach him; the short pass to a teammate 9 m ahead
+    has an opponent beside its lane (kept with p ~0.8). A ball lost there is a shot on our goal (against
+    helios-base 30 of 38 goals began with its ball in our third), so keeping it beats the pass; the old loss
+    weight (0.6) chose the pass."""
+    s = Snapshot(x=-46.4, y=-1.3, ball_x=-45.9, ball_y=-1.3, body=0.0, unum=2,
+                 teammates=[(6, -33.1, 9.6), (7, -37.1, 3.2)], opponents=[(9, -38.1, 8.7), (10, -34.7, -2.1),
+                                                                         (11, -40.0, 7.5)])
+    acts = rank_actions(s)
+    the_pass = next(a for a in acts if a.kind == "pass" and a.receiver == 7)
+    assert 0.7 < the_pass.success < 0.9  # the situation is the one the name says
+    assert acts[0].kind == "hold" and acts[0].success > 0.95, acts[0]
