@@ -23,8 +23,8 @@ from team.tactics.tackle import danger_at
 # Their ball weighs this much danger (team.tactics.tackle.danger_at: 1 in front of our goal). 0.6 until
 # session 37: against helios-base with its player types (session 36's fix) 30 of 38 goals came from its
 # possessions that began in our third, after our passes (14), clears (6) and dribbles (4) there; at 1.0 we
-# conceded 2.59 a half over 17 halves, 4.6 shots (at 0.6: 3.47 over 30, 5.6 shots; Welch t 1.85, permutation
-# p 0.12: suggestive, not proven; docs/play.md, session 37).
+# conceded 2.72 a half over 25 halves, 4.8 shots (at 0.6: 3.47 over 30, 5.6 shots; Welch t 1.58, permutation
+# p 0.15: suggestive, not proven; docs/play.md, session 37).
 LOSS_WEIGHT = 1.0
 GOAL_GAIN = 2.0  # a goal is worth two units of the best possession (field value <= 1)
 FORMAT = "delaunay-fc-possession-value"
