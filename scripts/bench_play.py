@@ -193,7 +193,7 @@ def play_half(cycles: int, log_dir: Path, opponent: str, player_log_level: str =
     players write belief logs (team.replay.belief) beside the rcg; `left` "helios" puts helios-base on the
     left (the figures are then helios-base's); `swap` plays that team on the right and the opponent on the
     left (the figures stay that team's)."""
-    from team.match import OUR_START, run_match
+    from team.match import LEFT_NAME, OUR_START, RIGHT_NAME, run_match
     from team.replay.stats import match_stats
 
     ours = f"{OUR_START} --log-level {player_log_level}"
@@ -209,11 +209,10 @@ def play_half(cycles: int, log_dir: Path, opponent: str, player_log_level: str =
     elif opponent == "sbsp":
         kw["right"], kw["right_name"] = f"{ours} --config {sbsp_team(log_dir / 'sbsp')}", "DelaunaySBSP"
     side = "l"
-    if swap:  # each team keeps its name (run_match's defaults: DelaunayFC on the left, DelaunayFC2)
+    if swap:  # each team keeps its name
         side = "r"
-        kw["left"], kw["right"] = kw["right"], kw["left"]
-        names = kw.get("left_name", "DelaunayFC"), kw.get("right_name", "DelaunayFC2")
-        kw["right_name"], kw["left_name"] = names
+        kw["left"], kw["right"] = kw.get("right", OUR_START), kw["left"]
+        kw["left_name"], kw["right_name"] = kw.get("right_name", RIGHT_NAME), kw.get("left_name", LEFT_NAME)
     # generous: 22 players start up slowly on a loaded machine (a half beside two matches missed 120 s)
     result = run_match(cycles, log_dir, synch=True, connect_timeout=300.0, timeout=timeout, **kw)
     scores = (result.score_left, result.score_right)
@@ -233,11 +232,9 @@ def play_half(cycles: int, log_dir: Path, opponent: str, player_log_level: str =
         h.setplays, h.stalled, h.slowest = setplay_figures(events, side)
         h.conceded_at = conceded_times(events, side)
     # every side that runs our code (helios-base's tracebacks, if any, are not ours to count)
-    helios_left, helios_right = left == "helios", opponent == "helios"
-    if swap:
-        helios_left, helios_right = helios_right, helios_left
-    sides = ((result.left, helios_left), (result.right, helios_right))
-    h.exceptions = sum(exceptions_in(log_dir, n) for n, helios in sides if not helios)
+    commands = ((result.left, kw["left"]), (result.right, kw.get("right", OUR_START)))
+    helios = str(helios_start())
+    h.exceptions = sum(exceptions_in(log_dir, n) for n, cmd in commands if not cmd.startswith(helios))
     return h
 
 

@@ -37,6 +37,7 @@ log = logging.getLogger(__name__)
 
 PLAYERS_PER_TEAM = 11
 OUR_START = "{python} -m team start --host {host} --port {port} --team {team} --{mode} --log-dir {log_dir}"
+LEFT_NAME, RIGHT_NAME = "DelaunayFC", "DelaunayFC2"  # the two teams' default server names
 _CONNECTED_RE = re.compile(r"A new \(v\d+\) player \((\S+) (\d+)\) connected\.")
 _TEAM_LINE_RE = re.compile(r"^\(team (\d+) (\S+) (\S+) (-?\d+) (-?\d+)")
 BODY_COMMANDS = ("dash", "turn", "kick", "tackle", "catch", "move")
@@ -317,8 +318,8 @@ def run_match(
     synch: bool = True,
     left: str = OUR_START,
     right: str = OUR_START,
-    left_name: str = "DelaunayFC",
-    right_name: str = "DelaunayFC2",
+    left_name: str = LEFT_NAME,
+    right_name: str = RIGHT_NAME,
     binary: str | None = None,
     connect_timeout: float = 120.0,
     timeout: float | None = None,
@@ -424,8 +425,8 @@ def build_parser() -> argparse.ArgumentParser:
         "{olcoach_port} {coach_port} {mode} {log_dir} {python} (default: ours)",
     )
     p.add_argument("--right", default=OUR_START, help="right team start command (default: ours)")
-    p.add_argument("--left-name", default="DelaunayFC", help="left team name (default DelaunayFC)")
-    p.add_argument("--right-name", default="DelaunayFC2", help="right team name (default DelaunayFC2)")
+    p.add_argument("--left-name", default=LEFT_NAME, help=f"left team name (default {LEFT_NAME})")
+    p.add_argument("--right-name", default=RIGHT_NAME, help=f"right team name (default {RIGHT_NAME})")
     p.add_argument("--log-dir", required=True, help="directory for the .rcg/.rcl, server and team output")
     p.add_argument(
         "--connect-timeout", type=float, default=120.0, help="seconds for each team to connect 11 players"
