@@ -289,3 +289,21 @@ def test_swap_plays_the_named_team_on_the_right_and_keeps_its_figures(monkeypatc
     h = bp.play_half(1000, tmp_path / "n", "helios")
     assert "start.sh" not in seen["left"] and seen["right_name"] == "HELIOS_base"
     assert (h.ours, h.theirs) == (2, 1) and h.conceded_at == [900]
+
+
+def test_swap_against_ourselves_puts_our_measured_team_on_the_right(monkeypatch, tmp_path: Path) -> None:
+    """--swap --opponent self: the measured team (with its log level) goes right, the plain opponent left."""
+    bp = _bench_play()
+    import team.match as tm
+
+    seen = {}
+
+    def fake_match(cycles, log_dir, **kw):
+        seen.update(kw)
+        raise tm.MatchError("stop here")
+
+    monkeypatch.setattr(tm, "run_match", fake_match)
+    with pytest.raises(tm.MatchError):
+        bp.play_half(300, tmp_path / "h", "self", player_log_level="INFO", swap=True)
+    assert "--log-level INFO" in seen["right"] and "--log-level" not in seen["left"]
+    assert (seen["left_name"], seen["right_name"]) == (tm.RIGHT_NAME, tm.LEFT_NAME)
